@@ -2,7 +2,8 @@
 // with ±γ̇L in x. The offset advances in "epochs": epoch m starts when γ̇ L t = m w, with w the
 // cell width, so the cell columns that face each other across the boundary change only at epoch
 // starts. Writing Δ(t) = (m mod n) w + γ̇ L (t − t_m) keeps Δ and the column bookkeeping exactly
-// consistent (no separate floor() of a rounded offset can disagree with the epoch).
+// consistent (no separate floor() of a rounded offset can disagree with the epoch). t_m is kept in
+// the engine's local time (see Simulation::rebase_time) and advanced by w / (γ̇L) per epoch.
 #pragma once
 
 #include <cstdint>
@@ -16,18 +17,18 @@ struct LeesEdwards {
     double cell_width = 0.0;  // w = L / n
     int cells = 0;            // n cells along each edge
     std::int64_t epoch = 0;   // m
+    double epoch_time = 0.0;  // t_m, the local time at which epoch m began
 
     bool sheared() const { return shear_rate > 0.0; }
     double image_speed() const { return shear_rate * box_length; }  // γ̇ L
-    double epoch_start(std::int64_t m) const { return static_cast<double>(m) * cell_width / image_speed(); }
     double next_epoch_time() const {
-        return sheared() ? epoch_start(epoch + 1) : std::numeric_limits<double>::infinity();
+        return sheared() ? epoch_time + cell_width / image_speed() : std::numeric_limits<double>::infinity();
     }
     int column_shift() const { return static_cast<int>(epoch % cells); }  // k = m mod n
     // Δ(t) in [0, L] for t in the current epoch.
     double offset(double t) const {
         if (!sheared()) return 0.0;
-        return column_shift() * cell_width + image_speed() * (t - epoch_start(epoch));
+        return column_shift() * cell_width + image_speed() * (t - epoch_time);
     }
 };
 

@@ -128,6 +128,7 @@ void Simulation::remove_from_cell(int i) {
 // memory. Every index held anywhere is remapped; the pending event times move with their particles.
 // The cadence is fixed by the event count, and ids never change, so results stay deterministic.
 void Simulation::reorder(bool reschedule) {
+    const double shift = reschedule ? rebase_time() : 0.0;
     const int count = size();
     std::vector<int> order;  // new index -> old index
     order.reserve(count);
@@ -141,7 +142,7 @@ void Simulation::reorder(bool reschedule) {
     };
     std::vector<double> times(count, never);
     if (reschedule)
-        for (int k = 0; k < count; ++k) times[k] = calendar_.time_of(order[k]);
+        for (int k = 0; k < count; ++k) times[k] = calendar_.time_of(order[k]) - shift;
     permute(particles_);
     permute(events_);
     permute(plans_);
@@ -166,6 +167,25 @@ void Simulation::reorder(bool reschedule) {
         for (int k = 0; k < count; ++k) calendar_.schedule(k, times[k]);
     }
     next_reorder_ = counters_.events + 50 * static_cast<std::int64_t>(count);
+}
+
+// Moves the time origin to the present: every particle is advanced to now (its flight integrals
+// added), and every clock is shifted by −now. Subtracting now from a time within a factor of two
+// of it is exact (Sterbenz), so pending events keep their order; the calendar is then refilled by
+// the caller (reorder), which reschedules every event shifted by the returned amount.
+double Simulation::rebase_time() {
+    const double shift = now_;
+    for (int i = 0; i < size(); ++i) {
+        advance(i);
+        particles_[i].time = 0.0;
+        plans_[i].crossing_time -= shift;
+        plans_[i].backup_time -= shift;
+        last_collision_[i] -= shift;
+    }
+    boundary_.epoch_time -= shift;
+    time_origin_ += shift;
+    now_ = 0.0;
+    return shift;
 }
 
 void Simulation::retune_calendar() {
@@ -401,7 +421,7 @@ void Simulation::predict_near_boundary(int cx, int cy, int cz) {
 double Simulation::next_event_time() {
     const int i = calendar_.top();
     const double t = i >= 0 ? calendar_.time_of(i) : never;
-    return std::min(t, boundary_.next_epoch_time());
+    return time_origin_ + std::min(t, boundary_.next_epoch_time());
 }
 
 StepResult Simulation::step() {
@@ -416,7 +436,7 @@ StepResult Simulation::step() {
     if (t_shift <= t_event) {
         now_ = std::max(now_, t_shift);
         shift_boundary();
-        return {EventKind::boundary_shift, now_};
+        return {EventKind::boundary_shift, time()};
     }
     now_ = std::max(now_, t_event);  // round-off must never move time backwards
     const Event event = events_[i];
@@ -428,13 +448,13 @@ StepResult Simulation::step() {
                 advance(i);
                 predict(i);
             }
-            return {EventKind::stale, now_, identity_[i]};
+            return {EventKind::stale, time(), identity_[i]};
         }
         collide(i, j);
-        return {EventKind::collision, now_, identity_[i], identity_[j]};
+        return {EventKind::collision, time(), identity_[i], identity_[j]};
     }
     cross(i, -1 - event.partner);
-    return {EventKind::cell_crossing, now_, identity_[i]};
+    return {EventKind::cell_crossing, time(), identity_[i]};
 }
 
 void Simulation::run_collisions(std::int64_t count) {
@@ -530,7 +550,7 @@ void Simulation::cross(int i, int face) {
         images_[i][1] += side;
         // The offset used is γ̇Lt less whole boxes; count those in image x, so that position +
         // image · edges (edges row (γ̇Lt, L, 0)) stays the continuous trajectory.
-        images_[i][0] -= side * static_cast<std::int32_t>(std::llround((unwrapped_offset(now_) - offset) / L));
+        images_[i][0] -= side * static_cast<std::int32_t>(std::llround((unwrapped_offset(time()) - offset) / L));
         while (p.position.x >= L) { p.position.x -= L; ++images_[i][0]; }
         while (p.position.x < 0.0) { p.position.x += L; --images_[i][0]; }
         index[0] = std::clamp(static_cast<int>(std::floor(p.position.x / boundary_.cell_width)), 0, n - 1);
@@ -551,6 +571,7 @@ void Simulation::cross(int i, int face) {
 }
 
 void Simulation::shift_boundary() {
+    boundary_.epoch_time = boundary_.next_epoch_time();
     ++boundary_.epoch;
     ++counters_.shifts;
     const int n = boundary_.cells;
@@ -593,14 +614,16 @@ Vec3 Simulation::position_of(int i, double t) const {
     return p.position + (t - p.time) * p.velocity;
 }
 
-Vec3 Simulation::position_at(int id, double t) const { return position_of(index_of_[id], t); }
+// The public interface speaks the run's time t; inside, clocks count from time_origin_.
+Vec3 Simulation::position_at(int id, double t) const { return position_of(index_of_[id], t - time_origin_); }
 
 Vec3 Simulation::affine_free_position_at(int id, double t) const {
     const int i = index_of_[id];
     const Particle& p = particles_[i];
-    const Vec3 r = position_of(i, t);
+    const double local = t - time_origin_;
+    const Vec3 r = position_of(i, local);
     const double L = boundary_.box_length;
-    return {affine_free_x_[i] + fluctuating_x_integral(p, p.time, t), r.y + images_[i][1] * L,
+    return {affine_free_x_[i] + fluctuating_x_integral(p, p.time, local), r.y + images_[i][1] * L,
             r.z + images_[i][2] * L};
 }
 
@@ -634,7 +657,7 @@ Vec3 Simulation::fluctuating_momentum_at(double t) const {
 
 double Simulation::deepest_overlap_at(double t) const {
     const double L = boundary_.box_length;
-    const double offset = boundary_.offset(t);
+    const double offset = this->offset(t);
     double deepest = 0.0;
     for (int i = 0; i < size(); ++i) {
         const Vec3 ri = position_at(i, t);
@@ -657,6 +680,8 @@ template <typename Archive, typename Self>
 void Simulation::transfer(Archive& archive, Self& s) {
     archive.io(s.dynamics_);
     archive.io(s.boundary_.epoch);
+    archive.io(s.boundary_.epoch_time);
+    archive.io(s.time_origin_);
     archive.io(s.particles_);
     archive.io(s.events_);
     archive.io(s.plans_);
@@ -701,7 +726,7 @@ void Simulation::restore(StateReader& in) {
 
 void Simulation::begin_averaging() {
     sums_ = Accumulators{};
-    sums_.start_time = now_;
+    sums_.start_time = time();
     sums_.start_collisions = counters_.collisions;
     // Flights in progress count from now on: pre-subtract the parts before now.
     std::array<double, 6> before{};
@@ -712,11 +737,13 @@ void Simulation::begin_averaging() {
     for (int c = 0; c < 6; ++c) sums_.kinetic[c] = -before[c];
 }
 
-Accumulators Simulation::averages_at(double t) const {
+Accumulators Simulation::averages_at(double t) const { return flights_counted_to(t - time_origin_); }
+
+Accumulators Simulation::flights_counted_to(double local_time) const {
     Accumulators out = sums_;
     for (int id = 0; id < size(); ++id) {
         const Particle& p = particles_[index_of_[id]];
-        add_kinetic_integral(p, p.time, t, out.kinetic);
+        add_kinetic_integral(p, p.time, local_time, out.kinetic);
     }
     return out;
 }

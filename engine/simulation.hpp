@@ -97,7 +97,7 @@ public:
     int size() const { return static_cast<int>(particles_.size()); }
     // Spheres are named by the index they were given at construction (their id). Internally they
     // are renumbered now and then so that neighbours in space are neighbours in memory.
-    double time() const { return now_; }
+    double time() const { return time_origin_ + now_; }
     double next_event_time();
     const Dynamics& dynamics() const { return dynamics_; }
     void set_restitution(double e) { dynamics_.restitution = e; }
@@ -105,7 +105,7 @@ public:
     Vec3 velocity(int id) const { return particles_[index_of_[id]].velocity; }
     std::array<std::int32_t, 3> image(int id) const { return images_[index_of_[id]]; }
     const LeesEdwards& boundary() const { return boundary_; }
-    double offset(double t) const { return boundary_.offset(t); }
+    double offset(double t) const { return boundary_.offset(t - time_origin_); }
 
     // Read-only views at time t >= the particles' own times (extrapolated along free flights).
     Vec3 position_at(int id, double t) const;
@@ -127,7 +127,7 @@ public:
     void restore(StateReader& in);
 
     void begin_averaging();
-    Accumulators averages() const { return averages_at(now_); }
+    Accumulators averages() const { return flights_counted_to(now_); }
     Accumulators averages_at(double t) const;  // flights in progress counted up to t >= time()
     // The Lees–Edwards offset without the modulo, γ̇ L t: with it, position + image · box edges is the
     // continuous (unwrapped) trajectory (image x counts the whole boxes the modulo took off).
@@ -143,8 +143,8 @@ private:
     // crossing and the runner-up collision. When the scheduled collision turns stale (the partner
     // collided first), the runner-up or the crossing takes its place without a new scan.
     struct Plan {
-        double crossing_time = 0.0;  // absolute
-        double backup_time = 0.0;    // absolute, when backup_partner >= 0
+        double crossing_time = 0.0;  // local time (see time_origin_)
+        double backup_time = 0.0;    // local time, when backup_partner >= 0
         int backup_partner = -1;     // >= 0: runner-up collision; -1: none known
         std::uint32_t backup_collisions = 0;
         int crossing_face = -1;
@@ -189,6 +189,8 @@ private:
     std::pair<double, double> fluctuating_x_line(const Particle& p, double t0) const;
     void retune_calendar();
     void reorder(bool reschedule);
+    double rebase_time();
+    Accumulators flights_counted_to(double local_time) const;
     template <typename Archive, typename Self>
     static void transfer(Archive& archive, Self& self);
     Vec3 position_of(int i, double t) const;
@@ -219,6 +221,12 @@ private:
     EventCalendar calendar_;
     Counters counters_;
     Accumulators sums_;
+    // Time is kept as time_origin_ + now_: every clock inside the engine (now_, the particles'
+    // times, the calendar, plans, the Lees–Edwards epoch) counts from time_origin_, which moves up
+    // to the present at every renumbering. So the dynamics never computes with times of 10^4 τ,
+    // whose last bit (~10^-12 τ) would show up as 10^-11 d overlaps in long runs; only the public
+    // interface, which takes and gives the run's time, adds or subtracts the origin.
+    double time_origin_ = 0.0;
     double now_ = 0.0;
     double half_box_ = 0.0;
     std::int64_t next_retune_ = 0;

@@ -136,7 +136,11 @@ TEST(Observers, GreenKuboDiffusionMatchesTheMeanSquaredDisplacement) {
         d_gk.push_back(mean_integral / points / 3.0);
     }
     const test::Estimate a = test::block_estimate(d_msd), g = test::block_estimate(d_gk);
-    EXPECT_LT(std::fabs(a.mean - g.mean), 2.0 * std::hypot(a.error, g.error))
+    // Errors from 10 blocks: the difference over its error follows Student's t with 9 degrees of
+    // freedom, so 3.25 errors is a two-sided 1 % test. (The multiple-tau levels correlate block
+    // means, which smooths the VACF slightly: D from it has come out ~1 % high in every trajectory
+    // tried, within this bound.)
+    EXPECT_LT(std::fabs(a.mean - g.mean), 3.25 * std::hypot(a.error, g.error))
         << "D from MSD " << a.mean << " ± " << a.error << ", from the VACF " << g.mean << " ± " << g.error;
     std::printf("phi 0.3: D(MSD) = %.5f +- %.5f, D(Green-Kubo) = %.5f +- %.5f\n", a.mean, a.error, g.mean, g.error);
 }

@@ -52,10 +52,12 @@ void check_common(const SteadyState& s, double phi) {
     // Steady state: what the boundary puts in, collisions take out. Over 10^6 collisions the
     // fluctuation of the stored energy (~√N T) is below 1e-3 of either.
     EXPECT_NEAR(s.dissipated / s.work, 1.0, 0.01) << "phi " << phi;
-    // The mean flow is γ̇(y − L/2): the fluctuating velocity averages to zero in every slab. 4σ per
-    // slab on 10-block errors: a false alarm somewhere among the 10 slabs has odds below 1 %.
+    // The mean flow is γ̇(y − L/2): the fluctuating velocity averages to zero in every slab. With
+    // errors from 10 blocks, mean/error follows Student's t with 9 degrees of freedom: beyond 5.5 with
+    // odds 4e-4 per slab, so a false alarm among the 20 slabs of a test stays below 1 %. A wrong mean
+    // flow would miss by ~γ̇L/10 = 1, a hundred times these errors.
     for (std::size_t k = 0; k < s.flow_by_slab.size(); ++k)
-        EXPECT_LT(std::fabs(s.flow_by_slab[k].mean), 4.0 * s.flow_by_slab[k].error + 1e-12)
+        EXPECT_LT(std::fabs(s.flow_by_slab[k].mean), 5.5 * s.flow_by_slab[k].error + 1e-12)
             << "phi " << phi << " slab " << k << ": " << s.flow_by_slab[k].mean << " ± " << s.flow_by_slab[k].error;
 }
 
