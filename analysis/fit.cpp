@@ -142,9 +142,11 @@ FitResult fit_model(const std::string& model, const std::vector<double>& t, cons
 }
 
 std::pair<double, double> significant_window(const std::vector<double>& t, const std::vector<double>& y,
-                                             const std::vector<double>& sigma) {
+                                             const std::vector<double>& sigma, double below) {
     double first = -1.0, last = -1.0;
-    for (std::size_t i = 0; i < t.size(); ++i) {
+    std::size_t start = 0;
+    while (start < t.size() && !(y[start] < below)) ++start;
+    for (std::size_t i = start; i < t.size(); ++i) {
         if (t[i] <= 0) continue;
         if (!(std::fabs(y[i]) > 3.0 * sigma[i])) break;
         if (first < 0) first = t[i];

@@ -6,6 +6,7 @@
 // χ²/dof (which is reported beside them so a reader can judge the model).
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,10 @@ struct FitResult {
 FitResult fit_model(const std::string& model, const std::vector<double>& t, const std::vector<double>& y,
                     const std::vector<double>& sigma, double t_min, double t_max);
 
-// The largest window starting at the first t > 0 over which |y| > 3σ holds without a break.
+// The largest window starting at the first t > 0 (and, when `below` is finite, at the first point
+// where y < below: the tail) over which |y| > 3σ holds without a break.
 std::pair<double, double> significant_window(const std::vector<double>& t, const std::vector<double>& y,
-                                             const std::vector<double>& sigma);
+                                             const std::vector<double>& sigma,
+                                             double below = INFINITY);
 
 }  // namespace analysis

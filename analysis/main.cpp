@@ -27,8 +27,12 @@ int main(int argc, char** argv) {
     }
     std::string gr_output;
     app.get_subcommand("q6")->add_option("--gr", gr_output, "also write the slabs' 2D g(r) to this table");
+    bool no_wall_clock = false;
+    app.get_subcommand("summary")->add_flag("--no-wall-clock", no_wall_clock,
+                                            "leave out collisions_per_s and wall_s, so identical runs give identical bytes");
     std::string fit_input, fit_column, fit_model = "power", fit_window, fit_x = "t";
-    bool fit_auto = false;
+    bool fit_auto = false, fit_abs = false;
+    double fit_below = INFINITY;
     CLI::App* fit = app.add_subcommand("fit", "weighted least-squares fit of one table column (power, exp, stretched)");
     fit->add_option("table", fit_input, "an edstat table")->required();
     fit->add_option("--column", fit_column, "the column to fit (its errors are COLUMN_err)")->required();
@@ -37,6 +41,8 @@ int main(int argc, char** argv) {
     fit->add_option("--window", fit_window, "t1:t2, the range of the x column to fit");
     fit->add_option("--x", fit_x, "the x column (default t)");
     fit->add_flag("--auto", fit_auto, "fit where the column stands above three standard errors");
+    fit->add_option("--below", fit_below, "with --auto: start the window where the column first falls below this value (the tail)");
+    fit->add_flag("--abs", fit_abs, "fit the magnitude |C| (a tail that changes sign, e.g. a caged psi)");
     fit->add_option("-o,--output", output, "the fit table to write")->required();
     try {
         app.parse(argc, argv);
@@ -49,11 +55,15 @@ int main(int argc, char** argv) {
     try {
         if (app.got_subcommand("fit")) {
             const analysis::ReadTable input = analysis::read_table(fit_input);
-            const auto x = input.column(fit_x), y = input.column(fit_column), sigma = input.column(fit_column + "_err");
+            const auto x = input.column(fit_x), sigma = input.column(fit_column + "_err");
+            auto y = input.column(fit_column);
+            if (fit_abs)
+                for (double& value : y) value = std::fabs(value);
             double t1 = 0.0, t2 = INFINITY;
             if (fit_auto) {
-                std::tie(t1, t2) = analysis::significant_window(x, y, sigma);
-                if (t1 < 0) throw analysis::InputError(fit_input + ": column " + fit_column + " never stands 3 errors above 0");
+                std::tie(t1, t2) = analysis::significant_window(x, y, sigma, fit_below);
+                if (t1 < 0) throw analysis::InputError(fit_input + ": column " + fit_column + " never stands 3 errors above 0" +
+                                                   (std::isfinite(fit_below) ? " below " + std::to_string(fit_below) : std::string()));
             } else if (!fit_window.empty()) {
                 const auto colon = fit_window.find(':');
                 try {
@@ -65,7 +75,7 @@ int main(int argc, char** argv) {
                 }
             }
             const analysis::FitResult f = analysis::fit_model(fit_model, x, y, sigma, t1, t2);
-            analysis::write_table(output, analysis::fit_table(f, command, fit_input, fit_column));
+            analysis::write_table(output, analysis::fit_table(f, command, fit_input, fit_abs ? "|" + fit_column + "|" : fit_column));
             return 0;
         }
         if (app.got_subcommand("q6")) {
@@ -80,7 +90,7 @@ int main(int argc, char** argv) {
         for (const auto& path : inputs) runs.push_back(analysis::read_run(path, vacf, msd));
         const analysis::Table table = vacf ? analysis::vacf_table(runs, command)
                                       : msd ? analysis::msd_table(runs, command)
-                                            : analysis::summary_table(runs, command);
+                                            : analysis::summary_table(runs, command, !no_wall_clock);
         analysis::write_table(output, table);
     } catch (const analysis::InputError& e) {
         std::fprintf(stderr, "edstat: error: %s\n", e.what());

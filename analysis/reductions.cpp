@@ -156,13 +156,14 @@ double diffusion_coefficient(const RunData& run) {
     return (points * sxy - sx * sy) / (points * sxx - sx * sx) / 6.0;
 }
 
-Table summary_table(const std::vector<RunData>& runs, const std::string& command) {
+Table summary_table(const std::vector<RunData>& runs, const std::string& command, bool wall_clock) {
     Table table;
     table.notes = {command,
                    "one row per run; Z = P / (rho T) with P the trace/3 of the production pressure tensor; Z_CS "
                    "Carnahan-Starling (elastic runs only); mean_free_time = 1 / collision_rate per particle; "
                    "D from the MSD slope; Q6 global Steinhardt of the final state, crystallised if Q6 > 0.2",
-                   "collisions_per_s and wall_s are wall-clock measurements and differ between identical runs"};
+                   wall_clock ? "collisions_per_s and wall_s are wall-clock measurements and differ between identical runs"
+                              : "wall-clock columns (collisions_per_s, wall_s) left out: this table is reproducible"};
     table.columns = {{"run", ""},         {"phi", "1"},         {"restitution", "1"}, {"shear_rate", "1/tau"},
                      {"N", "1"},          {"seed", "1"},        {"T", "m d^2/tau^2"}, {"T_over_shear2", "m d^2"},
                      {"Z", "1"},          {"Z_CS", "1"},        {"Pxx", "m/(d tau^2)"}, {"Pyy", "m/(d tau^2)"},
@@ -191,7 +192,9 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
                               q6 > crystallised_q6 ? 1.0 : 0.0, static_cast<double>(t.overlaps),
                               t.collisions_per_second, t.wall_seconds});
+        if (!wall_clock) table.rows.back().resize(table.rows.back().size() - 2);
     }
+    if (!wall_clock) table.columns.resize(table.columns.size() - 2);
     return table;
 }
 

@@ -36,6 +36,6 @@ Table fit_table(const FitResult& fit, const std::string& command, const std::str
 Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr);
 
 // One row per run, in the order of DESIGN.md's summary columns.
-Table summary_table(const std::vector<RunData>& runs, const std::string& command);
+Table summary_table(const std::vector<RunData>& runs, const std::string& command, bool wall_clock = true);
 
 }  // namespace analysis
