@@ -39,6 +39,24 @@ TEST_P(DenseRun, NoOverlapBeyondRoundOff) {
 
 INSTANTIATE_TEST_SUITE_P(Phi059, DenseRun, ::testing::Values(std::pair{1.0, 0.0}, std::pair{0.9, 1.0}));
 
+// Long runs reach t ~ 10^4, where the last bit of a time is ~10^-12: computed with absolute times,
+// contact distances would carry |v| × 10^-12 errors (overlaps of ~10^-11 d, millions of them in the
+// paper's runs). The engine's clocks count from a moving origin, so the overlaps stay at the
+// round-off of O(1) numbers. Dilute and elastic (long free flights, t ≈ 8000 at the end; 6000 sheared), and
+// sheared (the Lees–Edwards epoch clock shifts too).
+TEST(LongRun, OverlapsStayAtRoundOffOfUnitNumbersLateInTheRun) {
+    for (const double shear_rate : {0.0, 1.0}) {
+        const int n = 108;
+        auto sim = test::make_simulation(test::make_config(n, 0.2, shear_rate > 0 ? 0.9 : 1.0, shear_rate, 77));
+        sim.run_collisions(20000LL * n);
+        EXPECT_GT(sim.time(), 4000.0) << "the run must reach times whose last bit matters";
+        EXPECT_LT(sim.counters().max_overlap, 1e-13) << "shear " << shear_rate;
+        EXPECT_EQ(sim.counters().overlaps, 0) << "overlaps beyond 1e-12 d, shear " << shear_rate;
+        std::printf("N 108 phi 0.2 shear %.0f: t = %.0f, max overlap %.3g d\n", shear_rate, sim.time(),
+                    sim.counters().max_overlap);
+    }
+}
+
 TEST(Collapse, ThreeSpheresBelowTheCriticalRestitutionCollapse) {
     // McNamara & Young (1994): three spheres in a row collapse for e < 7 − 4√3 ≈ 0.0718.
     for (const double e : {0.05, 0.07}) {
