@@ -20,6 +20,7 @@ find_package(GTest REQUIRED)
 add_subdirectory(common)
 add_subdirectory(engine)
 add_subdirectory(analysis)
+add_subdirectory(study)
 
 enable_testing()
 add_subdirectory(tests)

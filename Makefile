@@ -1,14 +1,43 @@
-# The project's entry points. `make all` sets up, builds and runs the study; `make check` builds
-# and runs every test. Both install missing Debian packages first (see deps/).
+# The study as a make DAG: configs -> runs -> tables -> figures -> report.
+#
+#   make all                 set up, build, run the paper preset and write out/paper/report.pdf
+#   make check               build, run every test, run the ci preset and compare its table hashes
+#   make all PRESET=ci       any preset in study/presets/
+#   make verify PRESET=paper compare the preset's tables with figures/data-paper.sha256
+#   make rehash PRESET=…     rewrite that manifest after a deliberate change of results
+#   make all LAUNCH='srun -n1'   prefix every simulation (results do not depend on it)
+#   make bench               engine throughput (not part of `make check`)
+#
+# Every target is a file that depends on what it is made from: a run on its config and the engine
+# binary, a table on its runs and the analysis binary, a figure on its tables and script, the report
+# on everything it shows. Configs are rewritten only when their text changes, so editing one run in
+# a preset redoes that run and what depends on it, and a second `make all` does nothing.
 
 BUILD ?= build
+OUT ?= out
+PRESET ?= paper
+PRESET_FILE ?= study/presets/$(PRESET).toml
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+LAUNCH ?=
+PYTHON ?= /usr/bin/python3
+# SKIP_BUILD=1 uses the binaries as they are (for tests that run make inside a build).
+SKIP_BUILD ?=
+
 EDSIM := $(BUILD)/engine/edsim
+EDSTAT := $(BUILD)/analysis/edstat
+EDPRESET := $(BUILD)/study/edpreset
+P := $(OUT)/$(PRESET)
+MANIFEST := figures/data-$(PRESET).sha256
 
-.PHONY: all deps build check test bench-engine bench clean
+.PHONY: all study deps build check test bench-engine bench clean verify rehash ci-study FORCE
+.DELETE_ON_ERROR:
 
+# `make all` runs the study on every core unless the caller chose the parallelism with -j.
 all: build
+	@$(MAKE) --no-print-directory $(if $(findstring -j,$(MAKEFLAGS)),,-j$(JOBS)) study
+
+# ---------------------------------------------------------------- setup and build
 
 # The dependency stamp is redone whenever the package list changes.
 $(BUILD)/deps.stamp: deps/debian-packages.txt deps/install
@@ -24,8 +53,19 @@ $(BUILD)/CMakeCache.txt: $(BUILD)/deps.stamp CMakeLists.txt
 build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The binaries are always handed to CMake, which relinks only what changed; make then compares
+# their times, so an unchanged engine reruns nothing.
+$(EDSIM) $(EDSTAT) $(EDPRESET) &: $(if $(SKIP_BUILD),,$(BUILD)/CMakeCache.txt FORCE)
+	$(if $(SKIP_BUILD),@true,@MAKEFLAGS= cmake --build $(BUILD) -j $(JOBS) > $(BUILD)/build.log || { cat $(BUILD)/build.log; exit 1; })
+
 check: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	@$(MAKE) --no-print-directory ci-study
+
+# The ci preset from scratch, in the build tree, then its hashes against the committed manifest.
+ci-study:
+	rm -rf $(BUILD)/ci-study
+	@$(MAKE) --no-print-directory -j$(JOBS) PRESET=ci OUT=$(BUILD)/ci-study study verify
 
 test: check
 
@@ -37,3 +77,124 @@ bench: bench-engine
 
 clean:
 	rm -rf $(BUILD)
+
+# ---------------------------------------------------------------- the preset
+
+# edpreset writes one config per run (only where its text changed) and $(P)/preset.mk, which
+# names the runs and the runs of each figure. Make rereads the fragment after remaking it.
+$(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
+	$(EDPRESET) $(PRESET_FILE) $(P)
+
+# Goals that need no preset do not read (or make) the fragment.
+NO_PRESET_GOALS := all deps build check test bench bench-engine clean ci-study
+ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
+include $(P)/preset.mk
+# A preset laid over another ("base") is remade when either changes.
+$(P)/preset.mk: $(PRESET_SOURCES)
+endif
+
+RUNS := $(PRESET_RUNS:%=$(P)/runs/%.h5)
+ELASTIC := $(filter-out $(PRESET_SHEARED),$(PRESET_RUNS))
+
+# A config someone deleted is written again from the preset.
+$(P)/configs/%.toml: | $(P)/preset.mk
+	$(EDPRESET) $(PRESET_FILE) $(P)
+
+# ---------------------------------------------------------------- runs
+
+# An interrupted run resumes from its checkpoint; a finished one appears only when complete.
+$(P)/runs/%.h5: $(P)/configs/%.toml $(EDSIM)
+	@mkdir -p $(@D)
+	$(LAUNCH) $(EDSIM) run $< -o $@ $$([ -e $@.checkpoint ] && echo --resume)
+
+# ---------------------------------------------------------------- tables
+
+# edstat runs inside $(P) with relative paths, so a table's header (and hash) does not depend on
+# where the output directory is.
+STAT = cd $(P) && $(abspath $(EDSTAT))
+
+$(P)/tables/vacf-%.tsv: $(P)/runs/%.h5 $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) vacf runs/$*.h5 -o tables/vacf-$*.tsv
+
+$(P)/tables/msd-%.tsv: $(P)/runs/%.h5 $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) msd runs/$*.h5 -o tables/msd-$*.tsv
+
+$(P)/tables/q6-%.tsv: $(P)/runs/%.h5 $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) q6 runs/$*.h5 -o tables/q6-$*.tsv
+
+$(P)/tables/summary.tsv: $(RUNS) $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) summary --no-wall-clock $(RUNS:$(P)/%=%) -o tables/summary.tsv
+
+# Wall-clock speed of every run: reported, never hashed.
+$(P)/tables/timing.tsv: $(RUNS) $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) summary $(RUNS:$(P)/%=%) -o tables/timing.tsv
+
+# Fits of psi (windows from the preset's [fits]). Sheared runs against the strain: an exponential
+# where psi stands three errors above zero, and a power law on the tail (from where psi falls
+# below sheared_tail_below). Elastic runs: a power law of |psi| on the window elastic_tail (in tau).
+$(PRESET_SHEARED:%=$(P)/tables/fit-exp-%.tsv): $(P)/tables/fit-exp-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT)
+	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model exp --auto -o tables/fit-exp-$*.tsv
+
+$(PRESET_SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
+	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model power --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-power-$*.tsv
+
+$(ELASTIC:%=$(P)/tables/fit-tail-%.tsv): $(P)/tables/fit-tail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
+	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(PRESET_ELASTIC_TAIL) -o tables/fit-tail-$*.tsv
+
+RUN_TABLES := $(foreach kind,vacf msd q6,$(PRESET_RUNS:%=$(P)/tables/$(kind)-%.tsv))
+FIT_TABLES := $(foreach kind,exp power,$(PRESET_SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
+              $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
+# Every table the figures and the report read; the hash manifest lists exactly these.
+HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv
+
+# ---------------------------------------------------------------- figures
+
+# One gnuplot script per figure, called with the output stem and the tables it plots; it writes
+# the PDF (for the report) and the PNG (for a quick look).
+FIGURE_TABLES_fig3a = $(PRESET_FIGURE_fig3a:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3a:%=$(P)/tables/fit-tail-%.tsv)
+FIGURE_TABLES_fig3b = $(PRESET_FIGURE_fig3b:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3b:%=$(P)/tables/fit-exp-%.tsv)
+FIGURE_TABLES_fig4 = $(PRESET_FIGURE_fig4:%=$(P)/tables/msd-%.tsv)
+FIGURE_TABLES_components = $(PRESET_FIGURE_components:%=$(P)/tables/vacf-%.tsv)
+FIGURES := $(PRESET_FIGURES:%=$(P)/figures/%.pdf)
+
+define figure_rule
+$(P)/figures/$(1).pdf $(P)/figures/$(1).png &: figures/$(1).gp figures/common.gp $$(FIGURE_TABLES_$(1))
+	@mkdir -p $(P)/figures
+	gnuplot -c figures/$(1).gp $(P)/figures/$(1) $$(FIGURE_TABLES_$(1))
+endef
+$(foreach figure,$(PRESET_FIGURES),$(eval $(call figure_rule,$(figure))))
+
+# ---------------------------------------------------------------- report
+
+# The report's numbers come from the tables: report.py fills study/report.md's placeholders.
+# The PDF is reproducible: a fixed date, no creation time, no trailer id.
+REPORT_DATE ?= 1767225600
+$(P)/report.pdf: study/report.md study/report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk
+	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md
+	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
+	  pandoc report.filled.md --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
+	mv $(P)/report.partial.pdf $@
+
+study: $(P)/report.pdf
+
+# ---------------------------------------------------------------- hashes
+
+# The manifest holds the SHA-256 of every table a figure or the report reads, paths relative to
+# $(P). verify fails naming each table whose hash differs, and any table missing from either side.
+verify: $(HASHED_TABLES)
+	@cd $(P) && printf '%s\n' $(HASHED_TABLES:$(P)/%=%) | sort > hashed.list
+	@cut -d' ' -f3 $(MANIFEST) | sort | diff -u - $(P)/hashed.list > $(P)/hashed.diff || \
+	  { echo "verify: the tables of preset $(PRESET) and $(MANIFEST) list different files:"; cat $(P)/hashed.diff; exit 1; }
+	@cd $(P) && sha256sum --check --quiet $(abspath $(MANIFEST)) || \
+	  { echo "verify: tables of preset $(PRESET) differ from $(MANIFEST) (named above); if the change is deliberate, run make rehash PRESET=$(PRESET) and commit the manifest with the reason"; exit 1; }
+	@echo "verify: $(words $(HASHED_TABLES)) tables of preset $(PRESET) match $(MANIFEST)"
+
+rehash: $(HASHED_TABLES)
+	cd $(P) && sha256sum $(sort $(HASHED_TABLES:$(P)/%=%)) > $(abspath $(MANIFEST)).partial
+	mv $(MANIFEST).partial $(MANIFEST)
+	@echo "rehash: wrote $(MANIFEST); commit it with the reason the results changed"

@@ -33,3 +33,10 @@ target_link_libraries(edstat_tests PRIVATE analysis GTest::gtest_main)
 target_compile_definitions(edstat_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
 add_dependencies(edstat_tests edsim edstat)
 gtest_discover_tests(edstat_tests PROPERTIES LABELS pipeline)
+
+# The study DAG on the ci preset (make, edpreset, edsim, edstat, gnuplot, pandoc together).
+foreach(case incremental parallel preset-errors)
+  add_test(NAME study_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${case})
+  set_tests_properties(study_${case} PROPERTIES LABELS pipeline TIMEOUT 600)
+endforeach()

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Pipeline tests of the study DAG (the Makefile) on the `ci` preset, in a private output directory.
+#   study_pipeline.sh SOURCE_DIR BUILD_DIR CASE
+# CASE incremental: a second `make` remakes nothing; changing one run's phi in the preset remakes
+#   exactly that run and what depends on it; the report PDF rebuilt from the same inputs is
+#   byte-identical.
+# CASE parallel: -j1 and -j2 give byte-identical tables, which match figures/data-ci.sha256; a
+#   table altered by one byte makes `make verify` fail, naming that table.
+# CASE preset-errors: a bad preset is refused with exit status 2 and a message naming the key.
+set -euo pipefail
+src=$1
+build=$2
+case=$3
+work=$(mktemp -d "${TMPDIR:-/tmp}/study-$case-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+study() {  # study OUT [make arguments...]
+  local out=$1; shift
+  make -C "$src" --no-print-directory SKIP_BUILD=1 BUILD="$build" OUT="$out" PRESET=ci "$@"
+}
+# Every file under a directory with its modification time, sorted by name.
+stamps() { (cd "$1" && find . -type f -printf '%p %T@\n' | sort); }
+
+case $case in
+incremental)
+  mkdir -p "$work/presets"
+  cp "$src/study/presets/ci.toml" "$src/study/presets/paper.toml" "$work/presets/"
+  preset="$work/presets/ci.toml"
+  study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/first.log" 2>&1 || { cat "$work/first.log"; fail "first build"; }
+  stamps "$work/out/ci" > "$work/before"
+  study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/second.log" 2>&1 || { cat "$work/second.log"; fail "second build"; }
+  stamps "$work/out/ci" > "$work/after"
+  if ! diff "$work/before" "$work/after"; then fail "a second make remade the files above"; fi
+  if grep -q 'edsim run' "$work/second.log"; then fail "a second make ran a simulation"; fi
+
+  # The report PDF from the same inputs: delete it, make it again, compare bytes.
+  cp "$work/out/ci/report.pdf" "$work/report-first.pdf"
+  rm "$work/out/ci/report.pdf"
+  study "$work/out" PRESET_FILE="$preset" study > "$work/pdf.log" 2>&1 || { cat "$work/pdf.log"; fail "report rebuild"; }
+  cmp "$work/report-first.pdf" "$work/out/ci/report.pdf" || fail "the report PDF is not reproducible"
+  stamps "$work/out/ci" > "$work/before"
+
+  # One run's phi changes: only it and its dependants are remade.
+  printf '\n[runs.sheared-050.system]\npacking_fraction = 0.51\n' >> "$preset"
+  study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/third.log" 2>&1 || { cat "$work/third.log"; fail "rebuild after the change"; }
+  stamps "$work/out/ci" > "$work/after"
+  changed=$(join -j1 <(awk '{print $1, $2}' "$work/before") <(awk '{print $1, $2}' "$work/after") | awk '$2 != $3 {print $1}')
+  expected=$(printf '%s\n' ./configs/sheared-050.toml ./runs/sheared-050.h5 \
+    ./tables/vacf-sheared-050.tsv ./tables/msd-sheared-050.tsv ./tables/q6-sheared-050.tsv \
+    ./tables/fit-exp-sheared-050.tsv ./tables/fit-power-sheared-050.tsv ./tables/summary.tsv ./tables/timing.tsv \
+    ./figures/fig3b.pdf ./figures/fig3b.png ./figures/fig4.pdf ./figures/fig4.png \
+    ./figures/components.pdf ./figures/components.png ./report.filled.md ./report.pdf | sort)
+  if [ "$changed" != "$expected" ]; then
+    echo "remade:"; echo "$changed"; echo "expected:"; echo "$expected"
+    fail "changing one run's phi remade a different set of files"
+  fi
+  [ "$(grep -c 'edsim run' "$work/third.log")" = 1 ] || fail "changing one run's phi ran other than one simulation"
+  grep -q 'packing_fraction = 0.51' "$work/out/ci/configs/sheared-050.toml" || fail "the new phi is not in the config"
+  ;;
+parallel)
+  study "$work/serial" -j1 study > "$work/serial.log" 2>&1 || { cat "$work/serial.log"; fail "make -j1"; }
+  study "$work/parallel" -j2 study > "$work/parallel.log" 2>&1 || { cat "$work/parallel.log"; fail "make -j2"; }
+  for table in "$work"/serial/ci/tables/*.tsv; do
+    name=$(basename "$table")
+    [ "$name" = timing.tsv ] && continue   # wall-clock speed: never reproducible
+    cmp "$table" "$work/parallel/ci/tables/$name" || fail "table $name differs between -j1 and -j2"
+  done
+  study "$work/parallel" verify > "$work/verify.log" 2>&1 || { cat "$work/verify.log"; fail "the ci tables do not match figures/data-ci.sha256"; }
+  # One byte of one table altered: verify must fail and name it.
+  table="$work/parallel/ci/tables/q6-sheared-050.tsv"
+  printf 'x' | dd of="$table" bs=1 seek=$(( $(stat -c %s "$table") / 2 )) conv=notrunc status=none
+  if study "$work/parallel" verify > "$work/altered.log" 2>&1; then fail "verify passed with an altered table"; fi
+  grep -q 'tables/q6-sheared-050.tsv: FAILED' "$work/altered.log" || { cat "$work/altered.log"; fail "verify did not name the altered table"; }
+  ;;
+preset-errors)
+  edpreset="$build/study/edpreset"
+  expect_error() {  # expect_error TEXT-IN-MESSAGE PRESET-BODY
+    printf '%s\n' "$2" > "$work/bad.toml"
+    set +e
+    "$edpreset" "$work/bad.toml" "$work/out" 2> "$work/err"
+    status=$?
+    set -e
+    [ "$status" = 2 ] || fail "edpreset gave status $status, not 2, for: $2"
+    grep -q -- "$1" "$work/err" || { cat "$work/err"; fail "the message does not name '$1'"; }
+    [ ! -e "$work/out/preset.mk" ] || fail "a refused preset wrote preset.mk"
+  }
+  good_fits='[fits]
+elastic_tail = [0.3, 3.0]
+sheared_tail_below = 0.1'
+  expect_error "colour" "colour = 1
+[runs.a]
+run.seed = 1
+$good_fits"
+  expect_error "must list at least one run" "$good_fits"
+  expect_error "figures.fig3a" "[runs.a]
+run.seed = 1
+[figures]
+fig3a = [\"b\"]
+$good_fits"
+  expect_error "fits.elastic_tail" "[runs.a]
+run.seed = 1
+[fits]
+elastic_tail = [3.0, 0.3]
+sheared_tail_below = 0.1"
+  expect_error "no such preset file" "base = \"missing.toml\"
+[runs.a]
+run.seed = 1"
+  expect_error "bad.toml:" "[runs.a
+run.seed = 1"
+  expect_error "run name" "[runs.\"a b\"]
+run.seed = 1
+$good_fits"
+  ;;
+*) fail "unknown case $case" ;;
+esac
+echo "study $case: ok"
