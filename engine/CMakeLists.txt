@@ -1,4 +1,4 @@
-# The engine's version is git describe, refreshed at every build.
+# The engine's version (git describe of the last commit of its code), refreshed at every build.
 set(VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/engine_version.cpp)
 add_custom_target(engine_version_source
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${VERSION_SOURCE} -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
