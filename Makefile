@@ -143,11 +143,15 @@ $(PRESET_SHEARED:%=$(P)/tables/fit-exp-%.tsv): $(P)/tables/fit-exp-%.tsv: $(P)/t
 $(PRESET_SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model power --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-power-$*.tsv
 
+# The same tail fitted by an exponential, so that the two models compare on the same points.
+$(PRESET_SHEARED:%=$(P)/tables/fit-exptail-%.tsv): $(P)/tables/fit-exptail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
+	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model exp --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-exptail-$*.tsv
+
 $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv): $(P)/tables/fit-tail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(PRESET_ELASTIC_TAIL) -o tables/fit-tail-$*.tsv
 
 RUN_TABLES := $(foreach kind,vacf msd q6,$(PRESET_RUNS:%=$(P)/tables/$(kind)-%.tsv))
-FIT_TABLES := $(foreach kind,exp power,$(PRESET_SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
+FIT_TABLES := $(foreach kind,exp power exptail,$(PRESET_SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
 # Every table the figures and the report read; the hash manifest lists exactly these.
 HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv

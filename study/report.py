@@ -93,16 +93,22 @@ class Study:
         self.q6 = {r: {row['plane']: row for row in Table(tables / f'q6-{r}.tsv').records()} for r in self.runs}
         self.fit_exp = {r: Table(tables / f'fit-exp-{r}.tsv') for r in self.sheared}
         self.fit_power = {r: Table(tables / f'fit-power-{r}.tsv') for r in self.sheared}
+        self.fit_exp_tail = {r: Table(tables / f'fit-exptail-{r}.tsv') for r in self.sheared}
         self.fit_tail = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.elastic}
         self.configs = {r: tomllib.loads((self.dir / 'configs' / f'{r}.toml').read_text()) for r in self.runs}
 
     # ---- measurements used by the claims
 
-    def negative_region(self, run, sigmas=3.0):
-        """The first lag where psi stands `sigmas` errors below zero, and the most negative psi."""
+    # A negative region: psi below -0.01 (one percent of psi(0)) and four errors below zero. Both:
+    # among some 200 lags, a 10-block error alone would flag noise around zero now and then
+    # (Student's t tails), and the cage reversal of the dense elastic fluid is 10 times deeper.
+    NEGATIVE_RULE = '$\\psi < -0.01$ and $< -4\\sigma$ at some lag'
+
+    def negative_region(self, run, depth=0.01, sigmas=4.0):
+        """The first lag of a negative region (None if there is none), and the most negative psi."""
         v = self.vacf[run]
         t, psi, err = v.column('t'), v.column('psi'), v.column('psi_err')
-        first = next((t[k] for k in range(len(t)) if psi[k] < -sigmas * err[k]), None)
+        first = next((t[k] for k in range(len(t)) if psi[k] < -depth and psi[k] < -sigmas * err[k]), None)
         k_min = min(range(len(t)), key=lambda k: psi[k])
         return first, psi[k_min], err[k_min], t[k_min]
 
@@ -202,76 +208,86 @@ class Study:
                                'global $Q_6$'], rows)
 
     def table_claims(self):
+        """One row per claim of the paper: the measured value at each phi, a verdict, the rule."""
         rows = []
 
-        def claim(text, measured, verdict, rule):
-            rows.append([text, measured, verdict, rule])
+        def claim(text, runs, measure, test, rule):
+            # measure(run) -> text shown for that phi; test(run) -> True where the claim holds
+            shown = '; '.join(f'{phi_text(self.summary[r])}: {measure(r)}' for r in runs)
+            failing = [phi_text(self.summary[r]) for r in runs if not test(r)]
+            verdict = 'matches' if not failing else f"differs at $\\phi$ = {', '.join(failing)}"
+            rows.append([text, shown, verdict, rule])
 
-        # Elastic psi: positive at phi = 0.2, negative (cage) at phi >= 0.4, reversal earlier at higher phi.
-        for r in self.elastic:
-            first, low, low_err, t_low = self.negative_region(r)
-            phi = self.summary[r]['phi']
-            expect_negative = phi >= 0.4 - 1e-9
-            measured = (f'first $\\psi < -3\\sigma$ at $t = {number(first)}$; min $\\psi = {number(low)}$ '
-                        f'at $t = {number(t_low)}$' if first is not None else f'no lag below $-3\\sigma$; min $\\psi = {number(low)}$')
-            ok = (first is not None) == expect_negative
-            claim(f"elastic $\\phi = {phi_text(self.summary[r])}$: $\\psi$ {'turns negative' if expect_negative else 'stays positive'}",
-                  measured, 'matches' if ok else 'differs', 'a lag with $\\psi < -3\\sigma$')
-        dense = [r for r in self.elastic if self.summary[r]['phi'] >= 0.4 - 1e-9]
+        def phi_of(r):
+            return self.summary[r]['phi']
+
+        def first_negative(r):
+            return self.negative_region(r)[0]
+
+        dilute = [r for r in self.elastic if phi_of(r) < 0.4 - 1e-9]
+        dense = [r for r in self.elastic if phi_of(r) >= 0.4 - 1e-9]
+        if dilute:
+            claim('elastic, $\\phi = 0.2$: $\\psi$ stays positive', dilute,
+                  lambda r: f'min $\\psi$ = {with_error(*self.negative_region(r)[1:3])}',
+                  lambda r: first_negative(r) is None, 'no negative region: not ' + self.NEGATIVE_RULE)
+        if dense:
+            claim('elastic, $\\phi \\ge 0.4$: $\\psi$ turns negative (cage)', dense,
+                  lambda r: 'never' if first_negative(r) is None else f'from $t = {number(first_negative(r))}$',
+                  lambda r: first_negative(r) is not None, 'a negative region: ' + self.NEGATIVE_RULE)
         if len(dense) > 1:
             times = [self.negative_region(r)[3] for r in dense]
-            decreasing = all(b <= a for a, b in zip(times, times[1:]))
-            claim('elastic: the negative peak moves to shorter times as $\\phi$ grows',
-                  ', '.join(f'{phi_text(self.summary[r])}: {number(t)}' for r, t in zip(dense, times)),
-                  'matches' if decreasing else 'differs', 'time of the most negative $\\psi$')
-        for r in self.elastic:
-            f = self.fit_tail[r]
-            alpha, err = f.first('alpha'), f.first('alpha_err')
-            claim(f"elastic $\\phi = {phi_text(self.summary[r])}$: $|\\psi| \\propto t^{{-3/2}}$ at long times",
-                  f'$\\alpha$ = {with_error(alpha, err)}', 'matches' if abs(alpha - 1.5) < 2 * err else 'differs',
-                  '$|\\alpha - 3/2| < 2\\sigma$ on the tail window')
-        # Sheared psi: no negative region, fast decay.
-        for r in self.sheared:
-            first, low, low_err, _ = self.negative_region(r)
-            claim(f"sheared $\\phi = {phi_text(self.summary[r])}$: $\\psi$ shows no negative region",
-                  f'min $\\psi$ = {with_error(low, low_err)}' + ('' if first is None else f', below $-3\\sigma$ from $\\dot\\gamma t = {number(first)}$'),
-                  'matches' if first is None else 'differs', 'no lag with $\\psi < -3\\sigma$')
-        for r in self.sheared:
-            p = self.fit_power[r]
-            alpha, err = p.first('alpha'), p.first('alpha_err')
-            claim(f"sheared $\\phi = {phi_text(self.summary[r])}$: $\\psi$ decays faster than $t^{{-3/2}}$",
-                  f'power fit $\\alpha$ = {with_error(alpha, err)}, exp. $\\tau$ = {with_error(self.fit_exp[r].first("tau"), self.fit_exp[r].first("tau_err"))}',
-                  'matches' if alpha - 1.5 > 2 * err else 'differs', '$\\alpha > 3/2 + 2\\sigma$')
-        # psi components nearly equal under shear.
-        for r in self.sheared:
-            strains = {c: self.decay_strain(r, f'psi_{c}') for c in ('xx', 'yy', 'zz')}
-            spread = (max(strains.values()) - min(strains.values())) / (sum(strains.values()) / 3)
-            claim(f"sheared $\\phi = {phi_text(self.summary[r])}$: $\\psi_{{xx}} \\approx \\psi_{{yy}} \\approx \\psi_{{zz}}$",
-                  '1/e strains ' + ', '.join(f'{c}: {number(s)}' for c, s in strains.items()),
-                  'matches' if spread < 0.2 else 'differs', '1/e strains within 20 % of their mean')
-        # MSD slope -> 1 beyond unit strain.
-        for r in self.sheared:
-            slopes = self.msd_slopes(r)
-            if any(s is None for s in slopes.values()):
-                claim(f"sheared $\\phi = {phi_text(self.summary[r])}$: MSD slope $\\to 1$ for $\\dot\\gamma t > 1$",
-                      'no lag past unit strain with a 10 % error', 'not measured', 'run too short')
-                continue
-            ok = all(abs(s[0] - 1) < 0.1 for s in slopes.values())
-            claim(f"sheared $\\phi = {phi_text(self.summary[r])}$: MSD slope $\\to 1$ for $\\dot\\gamma t > 1$",
-                  ', '.join(f'{a}: {number(s[0])}' for a, s in slopes.items()),
-                  'matches' if ok else 'differs', 'mean local slope for $\\dot\\gamma t \\ge 1$ within 0.1 of 1')
-        # q6 below 0.03 in both planes.
-        for r in self.sheared:
-            q = self.q6[r]
-            values = {p: q[p]['q6'] for p in ('xz', 'xy')}
-            floors = {p: q[p]['noise_floor'] for p in ('xz', 'xy')}
-            below = all(values[p] < 0.03 for p in values)
-            at_floor = all(values[p] < 1.5 * floors[p] for p in values)
-            verdict = 'matches' if below else ('no order beyond noise' if at_floor else 'differs')
-            claim(f"sheared $\\phi = {phi_text(self.summary[r])}$: $q_6 < 0.03$ (vorticity and shear planes)",
-                  ', '.join(f'{p}: {number(values[p])} (floor {number(floors[p])})' for p in values),
-                  verdict, '$q_6 < 0.03$; else $q_6 < 1.5\\times$ the random noise floor')
-        return markdown_table(['claim of the paper', 'this study', 'verdict', 'rule'], rows)
+            earlier = {r: k == 0 or times[k] <= times[k - 1] for k, r in enumerate(dense)}
+            claim('elastic: the negative peak comes earlier as $\\phi$ grows', dense,
+                  lambda r: f'$t = {number(self.negative_region(r)[3])}$', lambda r: earlier[r],
+                  'time of the most negative $\\psi$ falls with $\\phi$')
+        if self.elastic:
+            claim('elastic: $|\\psi| \\propto t^{-3/2}$ at long times', self.elastic,
+                  lambda r: f"$\\alpha$ = {with_error(self.fit_tail[r].first('alpha'), self.fit_tail[r].first('alpha_err'))}",
+                  lambda r: abs(self.fit_tail[r].first('alpha') - 1.5) < 2 * self.fit_tail[r].first('alpha_err'),
+                  '$|\\alpha - 3/2| < 2\\sigma$, fit of $|\\psi|$ on the tail window')
+        if self.sheared:
+            claim('sheared: $\\psi$ shows no negative region', self.sheared,
+                  lambda r: f'min $\\psi$ = {with_error(*self.negative_region(r)[1:3])}',
+                  lambda r: first_negative(r) is None, 'no negative region: not ' + self.NEGATIVE_RULE)
+            claim('sheared: $\\psi$ decays faster than $t^{-3/2}$', self.sheared,
+                  lambda r: f"$\\alpha$ = {with_error(self.fit_power[r].first('alpha'), self.fit_power[r].first('alpha_err'))}",
+                  lambda r: self.fit_power[r].first('alpha') - 1.5 > 2 * self.fit_power[r].first('alpha_err'),
+                  'power fit of the tail: $\\alpha > 3/2 + 2\\sigma$')
+            claim('sheared: the tail is closer to exponential than to a power law', self.sheared,
+                  lambda r: f"$\\Delta$AIC = {number(self.fit_power[r].first('aic') - self.fit_exp_tail[r].first('aic'), 2)}",
+                  lambda r: self.fit_exp_tail[r].first('aic') < self.fit_power[r].first('aic'),
+                  'AIC(power) $-$ AIC(exp) $> 0$, both fitted on the tail window')
+
+            def strains(r):
+                return {c: self.decay_strain(r, f'psi_{c}') for c in ('xx', 'yy', 'zz')}
+
+            def spread(r):
+                values = strains(r).values()
+                return (max(values) - min(values)) / (sum(values) / 3)
+
+            claim('sheared: $\\psi_{xx} \\approx \\psi_{yy} \\approx \\psi_{zz}$', self.sheared,
+                  lambda r: '1/e at ' + '/'.join(number(v) for v in strains(r).values()),
+                  lambda r: spread(r) < 0.2, 'strains where $\\psi_{ii} = 1/e$ within 20 % of their mean')
+
+            def slopes(r):
+                return self.msd_slopes(r)
+
+            claim('sheared: MSD slope $\\to 1$ for $\\dot\\gamma t > 1$ in x, y, z', self.sheared,
+                  lambda r: 'run too short' if any(v is None for v in slopes(r).values())
+                  else '/'.join(number(v[0]) for v in slopes(r).values()),
+                  lambda r: all(v is not None and abs(v[0] - 1) < 0.1 for v in slopes(r).values()),
+                  'mean local slope (x/y/z) for $\\dot\\gamma t \\ge 1$ within 0.1 of 1')
+
+            def q6_text(r):
+                q = self.q6[r]
+                return '/'.join(number(q[p]['q6']) for p in ('xz', 'xy')) + f" (floor {number(q['xz']['noise_floor'])})"
+
+            claim('sheared: $q_6 < 0.03$ in the vorticity and shear planes', self.sheared, q6_text,
+                  lambda r: all(self.q6[r][p]['q6'] < 0.03 for p in ('xz', 'xy')), '$q_6$ (x-z/x-y) below 0.03')
+            claim('sheared: no hexagonal order in those planes', self.sheared, q6_text,
+                  lambda r: all(self.q6[r][p]['q6'] < 1.5 * self.q6[r][p]['noise_floor'] for p in ('xz', 'xy')),
+                  '$q_6$ below 1.5 times the noise floor of a random arrangement')
+        return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
 
 
 def fill(template, study):
