@@ -38,8 +38,10 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::particles, 32, 1e8, false, false, {}},
         {"system", "packing_fraction", "1", "packing fraction phi = N pi d^3 / (6 V)",
          &RunConfig::packing_fraction, 0, 0.7, true, false, {}},
-        {"system", "start", "-", "initial positions: fcc = face-centred cubic lattice",
-         &RunConfig::start, 0, 0, false, false, {"fcc"}},
+        {"system", "start", "-", "initial positions: fcc = face-centred cubic lattice; compressed = random at phi <= 0.25, grown to phi (Lubachevsky-Stillinger)",
+         &RunConfig::start, 0, 0, false, false, {"fcc", "compressed"}},
+        {"system", "growth_rate", "d/tau", "compressed start: rate at which the diameters grow; slower gives a more relaxed packing",
+         &RunConfig::growth_rate, 0, 1, true, false, {}},
         {"system", "temperature", "m d^2/tau^2", "initial temperature T0 (velocities rescaled to it exactly)",
          &RunConfig::temperature, 0, inf, true, true, {}},
         {"dynamics", "restitution", "1", "normal coefficient of restitution e; 1 = elastic",
@@ -94,7 +96,7 @@ std::string format_real(double value) {
 std::string format_range(const KeySpec& spec) {
     if (!spec.choices.empty()) {
         std::string s;
-        for (const auto& c : spec.choices) s += (s.empty() ? "" : " | ") + ("\"" + c + "\"");
+        for (const auto& c : spec.choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
         return s;
     }
     auto bound = [](double v) {
@@ -195,6 +197,14 @@ void validate(const RunConfig& config, const std::string& source) {
     if (config.start == "fcc" && 4 * k * k * k != config.particles)
         fail(source, "[system] particles = " + std::to_string(config.particles) +
                          " is not 4k^3 (32, 108, 256, 500, 864, 1372, 2048, 4000, ...), which the fcc start needs");
+    if (config.start == "compressed" && config.packing_fraction > 0.62)
+        fail(source, "[system] packing_fraction = " + format_real(config.packing_fraction) +
+                         " is beyond what the compressed start reaches (at most 0.62: growth jams near random close "
+                         "packing, 0.64)");
+    if (config.start == "compressed" && config.particles > 20000)
+        fail(source, "[system] particles = " + std::to_string(config.particles) +
+                         " is more than the compressed start handles (at most 20000: its growth predicts each "
+                         "collision against every sphere)");
     // The cell list needs at least 3 cells of width >= d along each edge.
     if (config.box_length() < 3.0)
         fail(source, "[system] particles = " + std::to_string(config.particles) +

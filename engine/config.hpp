@@ -14,7 +14,8 @@ struct RunConfig {
     // [system]
     std::int64_t particles = 500;      // N; the FCC start needs N = 4k³
     double packing_fraction = 0.50;    // φ = N π d³ / (6 V)
-    std::string start = "fcc";         // initial positions
+    std::string start = "fcc";         // initial positions: "fcc" or "compressed"
+    double growth_rate = 0.05;         // compressed start: dσ/dt of the Lubachevsky–Stillinger growth
     double temperature = 1.0;          // initial temperature T0 (k_B T in units of m, d, τ)
     // [dynamics]
     double restitution = 1.0;          // e; 1 = elastic

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 
+#include "compressed_start.hpp"
+
 namespace edmd {
 
 std::vector<Vec3> fcc_positions(int particles, double box_length) {
@@ -26,15 +28,20 @@ std::vector<Vec3> initial_velocities(const std::vector<Vec3>& positions, double 
                                      double temperature, unsigned long seed) {
     const std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)> rng(gsl_rng_alloc(gsl_rng_mt19937), gsl_rng_free);
     gsl_rng_set(rng.get(), seed);
-    const std::size_t n = positions.size();
-    std::vector<Vec3> u(n);
-    Vec3 mean;
+    std::vector<Vec3> u(positions.size());
     for (auto& ui : u) {
         ui.x = gsl_ran_gaussian(rng.get(), 1.0);
         ui.y = gsl_ran_gaussian(rng.get(), 1.0);
         ui.z = gsl_ran_gaussian(rng.get(), 1.0);
-        mean += ui;
     }
+    return with_temperature_and_flow(std::move(u), positions, box_length, shear_rate, temperature);
+}
+
+std::vector<Vec3> with_temperature_and_flow(std::vector<Vec3> u, const std::vector<Vec3>& positions,
+                                            double box_length, double shear_rate, double temperature) {
+    const std::size_t n = positions.size();
+    Vec3 mean;
+    for (const auto& ui : u) mean += ui;
     mean = (1.0 / static_cast<double>(n)) * mean;
     double sum2 = 0.0;
     for (auto& ui : u) {
@@ -52,9 +59,17 @@ std::vector<Vec3> initial_velocities(const std::vector<Vec3>& positions, double 
 InitialState make_initial_state(const RunConfig& config) {
     InitialState state;
     const double L = config.box_length();
+    const auto seed = static_cast<unsigned long>(config.seed);
+    if (config.start == "compressed") {
+        CompressedState grown = compressed_start(static_cast<int>(config.particles),
+                                                 {L, config.growth_rate, config.temperature, seed});
+        state.positions = std::move(grown.positions);
+        state.velocities = with_temperature_and_flow(std::move(grown.velocities), state.positions, L,
+                                                     config.shear_rate, config.temperature);
+        return state;
+    }
     state.positions = fcc_positions(static_cast<int>(config.particles), L);
-    state.velocities = initial_velocities(state.positions, L, config.shear_rate, config.temperature,
-                                          static_cast<unsigned long>(config.seed));
+    state.velocities = initial_velocities(state.positions, L, config.shear_rate, config.temperature, seed);
     return state;
 }
 

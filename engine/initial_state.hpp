@@ -1,6 +1,7 @@
-// The paper's starting state: an FCC lattice filling the box, Gaussian velocities from the seed,
-// total (fluctuating) momentum removed, rescaled to the temperature asked for, plus the mean shear
-// flow when there is one.
+// The starting state: an FCC lattice filling the box (the paper's), or a disordered packing grown
+// from random positions (start = "compressed", compressed_start.hpp); Gaussian velocities from the
+// seed, total (fluctuating) momentum removed, rescaled to the temperature asked for, plus the mean
+// shear flow when there is one.
 #pragma once
 
 #include <vector>
@@ -24,6 +25,10 @@ std::vector<Vec3> fcc_positions(int particles, double box_length);
 // draws per particle in index order), Σ Δu = 0 and Σ |Δu|² / (3(N − 1)) = T0 exactly.
 std::vector<Vec3> initial_velocities(const std::vector<Vec3>& positions, double box_length, double shear_rate,
                                      double temperature, unsigned long seed);
+
+// Δu less its mean, scaled so that Σ |Δu|² / (3(N − 1)) = T0 exactly, plus γ̇ (y − L/2) e_x.
+std::vector<Vec3> with_temperature_and_flow(std::vector<Vec3> u, const std::vector<Vec3>& positions,
+                                            double box_length, double shear_rate, double temperature);
 
 InitialState make_initial_state(const RunConfig& config);
 Dynamics make_dynamics(const RunConfig& config);
