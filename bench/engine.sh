@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Engine throughput: collisions per second and peak memory against N, elastic at rest and e = 0.9
-# sheared, at phi = 0.50 (and the other packing fractions given in PHIS). Each point is run REPEATS
-# times; the table gives the median and the min-max range. Usage: bench/engine.sh EDSIM OUTDIR
+# sheared, at the packing fractions PHIS, with the observers off (the engine alone) and on (the
+# paper's sampling: psi and MSD every 0.005 by multiple-tau, thermo every 1, snapshots every 10).
+# Each point is run REPEATS times; the table gives the median and the min-max range, the figure
+# collisions per second against N. Usage: bench/engine.sh EDSIM OUTDIR
 set -euo pipefail
 edsim=$1
 out=$2
 sizes=${SIZES:-"500 4000 32000 256000"}
-phis=${PHIS:-"0.50"}
+phis=${PHIS:-"0.30 0.50 0.59"}
+observer_modes=${OBSERVERS:-"off on"}
 repeats=${REPEATS:-3}
 collisions=${COLLISIONS:-4000000}   # per run: long enough that setup is below 2 % of the time
 mkdir -p "$out/configs"
@@ -17,18 +20,24 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   echo "# engine $("$edsim" --version)"
   echo "# peak_kib: the process's peak resident memory, libraries included (about 15 MiB of it)"
   echo "# bytes_per_particle: (peak - peak of the smallest N) / (N - smallest N), the memory the engine adds per sphere"
-  echo "# columns: N phi restitution shear_rate collisions_per_s_median collisions_per_s_min collisions_per_s_max peak_kib bytes_per_particle"
+  echo "# observers on: interval 0.005, multiple-tau 20 levels x 16 points (allocated up front: about 15 kB per sphere), thermo 1.0, snapshots 10.0"
+  echo "# columns: N phi restitution shear_rate observers collisions_per_s_median collisions_per_s_min collisions_per_s_max peak_kib bytes_per_particle"
 } > "$table.partial"
 smallest=$(printf '%s\n' $sizes | sort -n | head -1)
 for phi in $phis; do
+ for observers in $observer_modes; do
   declare -A base_peak=()
   for n in $sizes; do
     for case in elastic sheared; do
       if [ "$case" = elastic ]; then e=1.0; rate=0.0; else e=0.9; rate=1.0; fi
       per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
-      config="$out/configs/N${n}_phi${phi}_${case}.toml"
-      # The engine alone: no correlator, thermo and snapshots only at the start of production.
-      printf '[system]\nparticles = %s\npacking_fraction = %s\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = 0\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n[sample]\ncorrelator = "off"\nthermo_interval = 1e9\nsnapshot_interval = 1e9\n' \
+      config="$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
+      if [ "$observers" = off ]; then  # the engine alone: thermo and snapshots only at the start
+        sample='[sample]\ncorrelator = "off"\nthermo_interval = 1e9\nsnapshot_interval = 1e9\n'
+      else
+        sample='[sample]\ncorrelator = "multitau"\ninterval = 0.005\nthermo_interval = 1.0\nsnapshot_interval = 10.0\n'
+      fi
+      printf "[system]\nparticles = %s\npacking_fraction = %s\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = 0\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n$sample" \
         "$n" "$phi" "$e" "$rate" "$per_particle" > "$config"
       rates=()
       peak=0
@@ -49,11 +58,14 @@ for phi in $phis; do
         bytes=$(awk -v k="$peak" -v b="${base_peak[$case]}" -v n="$n" -v s="$smallest" \
           'BEGIN { printf "%.0f", (k - b) * 1024 / (n - s) }')
       fi
-      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" "$rate" "$median" "$min" "$max" "$peak" "$bytes" >> "$table.partial"
-      echo "bench: N=$n phi=$phi $case: median $median collisions/s, peak $peak KiB" >&2
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" "$rate" "$observers" "$median" "$min" "$max" "$peak" "$bytes" >> "$table.partial"
+      echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s, peak $peak KiB" >&2
     done
   done
+ done
 done
 rm -f "$out/run.h5"
 mv "$table.partial" "$table"
 echo "bench: wrote $table" >&2
+gnuplot -c "$(dirname "$0")/engine.gp" "$table" "$out/engine"
+echo "bench: wrote $out/engine.pdf and $out/engine.png" >&2
