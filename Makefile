@@ -33,9 +33,16 @@ MANIFEST := figures/data-$(PRESET).sha256
 .PHONY: all study deps build check test bench-engine bench clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
-# `make all` runs the study on every core unless the caller chose the parallelism with -j.
+# `make all` runs the study on every core unless the caller chose the parallelism with -j. The
+# paper preset's report carries the methods preset's sections, so that preset is built first.
+PARALLEL = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(JOBS))
 all: build
-	@$(MAKE) --no-print-directory $(if $(findstring -j,$(MAKEFLAGS)),,-j$(JOBS)) study
+ifeq ($(PRESET),paper)
+	@$(MAKE) --no-print-directory $(PARALLEL) PRESET=methods study
+	@$(MAKE) --no-print-directory $(PARALLEL) PRESET=paper INCLUDE_METHODS=1 study
+else
+	@$(MAKE) --no-print-directory $(PARALLEL) study
+endif
 
 # ---------------------------------------------------------------- setup and build
 
@@ -93,8 +100,12 @@ include $(P)/preset.mk
 $(P)/preset.mk: $(PRESET_SOURCES)
 endif
 
-RUNS := $(PRESET_RUNS:%=$(P)/runs/%.h5)
-ELASTIC := $(filter-out $(PRESET_SHEARED),$(PRESET_RUNS))
+# Runs whose failure is a result (a sweep with outcomes = true) are recorded, not analysed.
+ANALYSED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_RUNS))
+RUNS := $(ANALYSED:%=$(P)/runs/%.h5)
+SHEARED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_SHEARED))
+ELASTIC := $(filter-out $(PRESET_SHEARED) $(PRESET_OUTCOME_RUNS),$(PRESET_RUNS))
+OUTCOMES := $(PRESET_OUTCOME_RUNS:%=$(P)/outcomes/%.txt)
 
 # A config someone deleted is written again from the preset.
 $(P)/configs/%.toml: | $(P)/preset.mk
@@ -106,6 +117,16 @@ $(P)/configs/%.toml: | $(P)/preset.mk
 $(P)/runs/%.h5: $(P)/configs/%.toml $(EDSIM)
 	@mkdir -p $(@D)
 	$(LAUNCH) $(EDSIM) run $< -o $@ $$([ -e $@.checkpoint ] && echo --resume)
+
+# A run whose failure is a result: its outcome file holds the exit status and edsim's error
+# message (deterministic; the log with the wall clock is beside it), and the run file exists only
+# if the run completed.
+$(OUTCOMES): $(P)/outcomes/%.txt: $(P)/configs/%.toml $(EDSIM)
+	@mkdir -p $(@D) $(P)/runs
+	@rm -f $(P)/runs/$*.h5.checkpoint
+	status=0; $(LAUNCH) $(EDSIM) run $< -o $(P)/runs/$*.h5 2> $(P)/outcomes/$*.log || status=$$?; \
+	  { echo "status $$status"; grep '^edsim: ' $(P)/outcomes/$*.log | grep -v ' collisions in ' || true; } > $@.partial
+	@mv $@.partial $@
 
 # ---------------------------------------------------------------- tables
 
@@ -137,24 +158,33 @@ $(P)/tables/timing.tsv: $(RUNS) $(EDSTAT)
 # Fits of psi (windows from the preset's [fits]). Sheared runs against the strain: an exponential
 # where psi stands three errors above zero, and a power law on the tail (from where psi falls
 # below sheared_tail_below). Elastic runs: a power law of |psi| on the window elastic_tail (in tau).
-$(PRESET_SHEARED:%=$(P)/tables/fit-exp-%.tsv): $(P)/tables/fit-exp-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT)
+$(SHEARED:%=$(P)/tables/fit-exp-%.tsv): $(P)/tables/fit-exp-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT)
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model exp --auto -o tables/fit-exp-$*.tsv
 
-$(PRESET_SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
+$(SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model power --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-power-$*.tsv
 
 # The same tail fitted by an exponential, so that the two models compare on the same points.
-$(PRESET_SHEARED:%=$(P)/tables/fit-exptail-%.tsv): $(P)/tables/fit-exptail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
+$(SHEARED:%=$(P)/tables/fit-exptail-%.tsv): $(P)/tables/fit-exptail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model exp --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-exptail-$*.tsv
 
 $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv): $(P)/tables/fit-tail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(PRESET_ELASTIC_TAIL) -o tables/fit-tail-$*.tsv
 
-RUN_TABLES := $(foreach kind,vacf msd q6,$(PRESET_RUNS:%=$(P)/tables/$(kind)-%.tsv))
-FIT_TABLES := $(foreach kind,exp power exptail,$(PRESET_SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
+# The stability map: a summary of the outcome runs that completed, then each run's verdict.
+$(P)/tables/stability-runs.tsv: $(OUTCOMES) $(EDSTAT)
+	@mkdir -p $(@D)
+	cd $(P) && completed=$$(LC_ALL=C grep -l '^status 0$$' $(sort $(OUTCOMES:$(P)/%=%)) | sed 's|^outcomes/\(.*\)\.txt$$|runs/\1.h5|'); \
+	  $(abspath $(EDSTAT)) summary --no-wall-clock $$completed -o tables/stability-runs.tsv
+$(P)/tables/stability.tsv: $(P)/tables/stability-runs.tsv $(OUTCOMES) study/stability.py
+	$(PYTHON) study/stability.py $(P) $(PRESET_OUTCOME_RUNS)
+
+RUN_TABLES := $(foreach kind,vacf msd q6,$(ANALYSED:%=$(P)/tables/$(kind)-%.tsv))
+FIT_TABLES := $(foreach kind,exp power exptail,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
+STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/tables/stability-runs.tsv)
 # Every table the figures and the report read; the hash manifest lists exactly these.
-HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv
+HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv $(STABILITY_TABLES)
 
 # ---------------------------------------------------------------- figures
 
@@ -164,27 +194,37 @@ FIGURE_TABLES_fig3a = $(PRESET_FIGURE_fig3a:%=$(P)/tables/vacf-%.tsv) $(PRESET_F
 FIGURE_TABLES_fig3b = $(PRESET_FIGURE_fig3b:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3b:%=$(P)/tables/fit-exp-%.tsv)
 FIGURE_TABLES_fig4 = $(PRESET_FIGURE_fig4:%=$(P)/tables/msd-%.tsv)
 FIGURE_TABLES_components = $(PRESET_FIGURE_components:%=$(P)/tables/vacf-%.tsv)
-FIGURES := $(PRESET_FIGURES:%=$(P)/figures/%.pdf)
+# The disordered against the FCC start: drawn as Fig. 3a is.
+FIGURE_TABLES_starts = $(PRESET_FIGURE_starts:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_starts:%=$(P)/tables/fit-tail-%.tsv)
+FIGURE_SCRIPT_starts = fig3a
+FIGURE_TABLES_stability = $(P)/tables/stability.tsv
+FIGURES := $(PRESET_FIGURES:%=$(P)/figures/%.pdf) $(if $(PRESET_OUTCOME_RUNS),$(P)/figures/stability.pdf)
 
 define figure_rule
-$(P)/figures/$(1).pdf $(P)/figures/$(1).png &: figures/$(1).gp figures/common.gp $$(FIGURE_TABLES_$(1))
+$(P)/figures/$(1).pdf $(P)/figures/$(1).png &: figures/$(or $(FIGURE_SCRIPT_$(1)),$(1)).gp figures/common.gp $$(FIGURE_TABLES_$(1))
 	@mkdir -p $(P)/figures
-	gnuplot -c figures/$(1).gp $(P)/figures/$(1) $$(FIGURE_TABLES_$(1))
+	gnuplot -c figures/$(or $(FIGURE_SCRIPT_$(1)),$(1)).gp $(P)/figures/$(1) $$(FIGURE_TABLES_$(1))
 endef
-$(foreach figure,$(PRESET_FIGURES),$(eval $(call figure_rule,$(figure))))
+$(foreach figure,$(PRESET_FIGURES) $(if $(PRESET_OUTCOME_RUNS),stability),$(eval $(call figure_rule,$(figure))))
 
 # ---------------------------------------------------------------- report
 
 # The report's numbers come from the tables: report.py fills study/report.md's placeholders.
 # The PDF is reproducible: a fixed date, no creation time, no trailer id.
+# With INCLUDE_METHODS=1 (what `make all` sets for the paper preset) the report also shows the
+# methods preset's sections and depends on its results; without, it says they were not built.
 REPORT_DATE ?= 1767225600
-$(P)/report.pdf: study/report.md study/report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk
-	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md
+METHODS := $(OUT)/methods
+METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METHODS)/tables/summary.tsv \
+                    $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf)
+$(P)/report.pdf: study/report.md study/report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(METHODS_INPUTS)
+	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),$(METHODS))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pandoc report.filled.md --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
 	mv $(P)/report.partial.pdf $@
 
-study: $(P)/report.pdf
+# A preset with report = false (methods) ends at its figures: the paper's report shows them.
+study: $(if $(PRESET_REPORT),$(P)/report.pdf,$(FIGURES) $(HASHED_TABLES))
 
 # ---------------------------------------------------------------- hashes
 

@@ -156,12 +156,31 @@ double diffusion_coefficient(const RunData& run) {
     return (points * sxy - sx * sy) / (points * sxx - sx * sx) / 6.0;
 }
 
+// Clustering shows as bands of high and low density across the gradient direction: the spread of
+// the sphere count over 10 slabs in y, relative to its mean, against sqrt((10 − 1)/N), which a
+// uniform random arrangement gives (multinomial counts).
+double density_contrast(const std::vector<double>& positions, double box_length) {
+    constexpr int slabs = 10;
+    std::array<double, slabs> count{};
+    const std::size_t n = positions.size() / 3;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double y = positions[3 * i + 1] - box_length * std::floor(positions[3 * i + 1] / box_length);
+        count[std::min(slabs - 1, static_cast<int>(y / box_length * slabs))] += 1.0;
+    }
+    const double mean = static_cast<double>(n) / slabs;
+    double variance = 0.0;
+    for (const double c : count) variance += (c - mean) * (c - mean) / slabs;
+    return std::sqrt(variance) / mean;
+}
+
 Table summary_table(const std::vector<RunData>& runs, const std::string& command, bool wall_clock) {
     Table table;
     table.notes = {command,
                    "one row per run; Z = P / (rho T) with P the trace/3 of the production pressure tensor; Z_CS "
                    "Carnahan-Starling (elastic runs only); mean_free_time = 1 / collision_rate per particle; "
-                   "D from the MSD slope; Q6 global Steinhardt of the final state, crystallised if Q6 > 0.2",
+                   "D from the MSD slope; Q6 global Steinhardt of the final state, crystallised if Q6 > 0.2; "
+                   "density_contrast = std/mean of the sphere count in 10 slabs across y of the final state "
+                   "(clustering), beside density_contrast_random = sqrt(9/N) of a uniform random arrangement",
                    wall_clock ? "collisions_per_s and wall_s are wall-clock measurements and differ between identical runs"
                               : "wall-clock columns (collisions_per_s, wall_s) left out: this table is reproducible"};
     table.columns = {{"run", ""},         {"phi", "1"},         {"restitution", "1"}, {"shear_rate", "1/tau"},
@@ -169,7 +188,8 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                      {"Z", "1"},          {"Z_CS", "1"},        {"Pxx", "m/(d tau^2)"}, {"Pyy", "m/(d tau^2)"},
                      {"Pzz", "m/(d tau^2)"}, {"Pxy", "m/(d tau^2)"}, {"collision_rate", "1/tau"},
                      {"mean_free_time", "tau"}, {"mean_free_time_enskog", "tau"}, {"D", "d^2/tau"}, {"Q6", "1"},
-                     {"crystallised", "1"}, {"overlaps", "1"}, {"collisions_per_s", "1/s"}, {"wall_s", "s"}};
+                     {"crystallised", "1"}, {"overlaps", "1"}, {"max_overlap", "d"}, {"density_contrast", "1"},
+                     {"density_contrast_random", "1"}, {"collisions_per_s", "1/s"}, {"wall_s", "s"}};
     for (const RunData& run : runs) {
         const StatePoint& s = run.state;
         const RunTotals& t = run.totals;
@@ -190,8 +210,10 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               pressure / (rho * run.temperature), z_cs, t.pressure[0], t.pressure[4], t.pressure[8],
                               t.pressure[1], t.collision_frequency, 1.0 / t.collision_frequency,
                               enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
-                              q6 > crystallised_q6 ? 1.0 : 0.0, static_cast<double>(t.overlaps),
-                              t.collisions_per_second, t.wall_seconds});
+                              q6 > crystallised_q6 ? 1.0 : 0.0, static_cast<double>(t.overlaps), t.max_overlap,
+                              density_contrast(t.final_positions, t.box_length),
+                              std::sqrt(9.0 / static_cast<double>(s.particles)), t.collisions_per_second,
+                              t.wall_seconds});
         if (!wall_clock) table.rows.back().resize(table.rows.back().size() - 2);
     }
     if (!wall_clock) table.columns.resize(table.columns.size() - 2);

@@ -36,6 +36,9 @@ Table fit_table(const FitResult& fit, const std::string& command, const std::str
 Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr);
 
 // One row per run, in the order of DESIGN.md's summary columns.
+// std/mean of the sphere count in 10 slabs across y (positions [N][3]); sqrt(9/N) for random spheres.
+double density_contrast(const std::vector<double>& positions, double box_length);
+
 Table summary_table(const std::vector<RunData>& runs, const std::string& command, bool wall_clock = true);
 
 }  // namespace analysis

@@ -73,6 +73,7 @@ RunData read_run(const std::string& path, bool need_vacf, bool need_msd) {
         std::copy(pressure.begin(), pressure.end(), t.pressure);
         t.collision_frequency = h5::read_doubles(file, "/results/production/collision_frequency").at(0);
         t.overlaps = h5::read_int64s(file, "/parameters/counters/overlaps").at(0);
+        t.max_overlap = h5::read_doubles(file, "/parameters/counters/max_overlap").at(0);
         t.wall_seconds = h5::read_doubles(file, "/parameters/counters/wall_time").at(0);
         t.collisions_per_second = h5::read_doubles(file, "/parameters/counters/collisions_per_second").at(0);
         std::vector<hsize_t> dims;

@@ -35,6 +35,7 @@ struct RunTotals {
     double pressure[9] = {};         // production average, row-major
     double collision_frequency = 0.0;
     std::int64_t overlaps = 0;
+    double max_overlap = 0.0;  // deepest overlap seen, in d
     double wall_seconds = 0.0, collisions_per_second = 0.0;
     std::vector<double> final_positions;  // the last frame, [N][3]
     double box_length = 0.0, final_offset = 0.0;

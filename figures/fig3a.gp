@@ -1,4 +1,4 @@
-# Fig. 3a: psi(t) of elastic spheres at equilibrium, |psi| on log axes (open symbols where psi < 0),
+# Fig. 3a (and the methods' FCC against compressed starts): psi(t) of elastic spheres at equilibrium, |psi| on log axes (open symbols where psi < 0),
 # the fitted tail and the t^(-3/2) line.  gnuplot -c fig3a.gp STEM VACF... FIT_TAIL...
 # (the vacf tables first, then the tail fits of the same runs in the same order).
 stem = ARG1
@@ -21,7 +21,8 @@ guide(t) = a0 * (t / t0) ** (-1.5)
 # Column numbers and fit parameters are looked up once here, not per data row.
 array c_psi[n]; array c_err[n]; array label[n]; array t1[n]; array t2[n]; array amplitude[n]; array alpha[n]
 do for [k = 1:n] {
-  c_psi[k] = col(ARGV[k + 1], 'psi'); c_err[k] = col(ARGV[k + 1], 'psi_err'); label[k] = phi(ARGV[k + 1])
+  c_psi[k] = col(ARGV[k + 1], 'psi'); c_err[k] = col(ARGV[k + 1], 'psi_err')
+  label[k] = phi(ARGV[k + 1]) . '  (' . run_of(ARGV[k + 1]) . ')'
   f = ARGV[n + k + 1]
   t1[k] = field(f, 't_min'); t2[k] = field(f, 't_max'); amplitude[k] = field(f, 'A'); alpha[k] = field(f, 'alpha')
 }

@@ -3,16 +3,19 @@
 //
 // A preset is TOML: `[defaults]` holds config sections shared by every run, `[runs.<name>]` the
 // settings in which a run differs, `[figures]` the runs each figure reads, `[fits]` the windows of
-// the fits of psi's tail, and `base` optionally
+// the fits of psi's tail, `[sweeps]` grids of runs, `report = false` for a preset whose results
+// another preset's report shows, and `base` optionally
 // names a preset (relative to this one) that this one is laid over, key by key. A run's config is
 // the defaults with the run's settings laid over them. Configs are rewritten only when their text
 // changes, so make reruns exactly the runs whose parameters changed.
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
@@ -96,6 +99,41 @@ std::string config_text(const toml::table& config, const std::string& where) {
     return text.str();
 }
 
+// A sweep: every combination of the values of `vary` (label -> {key = "section.name", values}),
+// laid over `settings`, in label order; each run is named <sweep>-<label><value>-... A sweep with
+// `outcomes = true` holds runs whose failure (collapse, overlap) is a result, not an error.
+std::vector<std::pair<std::string, toml::table>> expand_sweep(const std::string& sweep, const toml::node& node,
+                                                              const std::string& preset) {
+    const std::string where = preset + ": sweeps." + sweep;
+    const toml::table* table = node.as_table();
+    if (!table) throw PresetError(where + " must be a table with settings, vary and outcomes");
+    for (const auto& [key, value] : *table)
+        if (key != "settings" && key != "vary" && key != "outcomes")
+            throw PresetError(where + ": unknown key '" + std::string(key.str()) + "' (allowed: settings, vary, outcomes)");
+    const toml::table* vary = (*table)["vary"].as_table();
+    if (!vary || vary->empty()) throw PresetError(where + ".vary must name at least one key to vary");
+    std::vector<std::pair<std::string, toml::table>> runs{{sweep, {}}};
+    if (const toml::table* settings = (*table)["settings"].as_table()) runs.front().second = *settings;
+    for (const auto& [label, spec] : *vary) {
+        const std::string here = where + ".vary." + std::string(label.str());
+        const auto key = spec.as_table() ? (*spec.as_table())["key"].value<std::string>() : std::nullopt;
+        const toml::array* values = spec.as_table() ? (*spec.as_table())["values"].as_array() : nullptr;
+        const auto dot = key ? key->find('.') : std::string::npos;
+        if (!key || dot == std::string::npos || !values || values->empty())
+            throw PresetError(here + " must be {key = \"section.name\", values = [...]}");
+        std::vector<std::pair<std::string, toml::table>> grown;
+        for (const auto& [run, settings] : runs)
+            for (const auto& v : *values) {
+                toml::table next = settings;
+                if (!next[key->substr(0, dot)].is_table()) next.insert_or_assign(key->substr(0, dot), toml::table{});
+                next[key->substr(0, dot)].as_table()->insert_or_assign(key->substr(dot + 1), v);
+                grown.emplace_back(run + "-" + std::string(label.str()) + scalar_text(v, here), std::move(next));
+            }
+        runs = std::move(grown);
+    }
+    return runs;
+}
+
 std::string join(const std::vector<std::string>& words) {
     std::string out;
     for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
@@ -120,9 +158,9 @@ toml::table load(const std::filesystem::path& path, std::vector<std::string>& so
     toml::table doc = parse(path);
     for (const auto& [key, value] : doc)
         if (key != "base" && key != "description" && key != "defaults" && key != "runs" && key != "figures" &&
-            key != "fits")
+            key != "fits" && key != "sweeps" && key != "report")
             throw PresetError(path.string() + ": unknown key '" + std::string(key.str()) +
-                              "' (allowed: base, description, defaults, runs, figures, fits)");
+                              "' (allowed: base, description, report, defaults, runs, sweeps, figures, fits)");
     const auto base = doc["base"].value<std::string>();
     if (doc.contains("base") && !base) throw PresetError(path.string() + ": base must be a file name");
     if (!base) return doc;
@@ -141,16 +179,34 @@ int expand(const std::filesystem::path& preset_path, const std::filesystem::path
     const toml::table* defaults = doc["defaults"].as_table();
     const toml::table* runs = doc["runs"].as_table();
     const toml::table* figures = doc["figures"].as_table();
-    if (!runs || runs->empty()) throw PresetError(preset + ": [runs] must list at least one run");
+    if ((!runs || runs->empty()) && !doc["sweeps"].is_table())
+        throw PresetError(preset + ": [runs] or [sweeps] must list at least one run");
 
     std::filesystem::create_directories(out_dir / "configs");
-    std::vector<std::string> run_names, sheared;
-    for (const auto& [key, value] : *runs) {
+    // Every run as (name, its settings): the [runs] tables, then the expanded sweeps.
+    std::vector<std::pair<std::string, toml::table>> listed;
+    for (const auto& [key, value] : runs ? *runs : empty) {
         const std::string run(key.str());
-        check_name("run", run, preset);
         if (!value.is_table()) throw PresetError(preset + ": runs." + run + " must be a table of config sections");
+        listed.emplace_back(run, *value.as_table());
+    }
+    std::vector<std::string> outcome_runs;
+    std::map<std::string, std::vector<std::string>> sweep_runs;
+    if (const toml::table* sweeps = doc["sweeps"].as_table())
+        for (const auto& [key, value] : *sweeps) {
+            const std::string sweep(key.str());
+            check_name("sweep", sweep, preset);
+            for (auto& [run, settings] : expand_sweep(sweep, value, preset)) {
+                sweep_runs[sweep].push_back(run);
+                if ((*value.as_table())["outcomes"].value_or(false)) outcome_runs.push_back(run);
+                listed.emplace_back(run, std::move(settings));
+            }
+        }
+    std::vector<std::string> run_names, sheared;
+    for (const auto& [run, settings] : listed) {
+        check_name("run", run, preset);
         toml::table config = defaults ? *defaults : empty;
-        overlay(config, *value.as_table());
+        overlay(config, settings);
         std::ostringstream text;
         text << "# run " << run << " of preset " << name << ", written by edpreset; edit the preset, not this file\n"
              << config_text(config, preset + ": runs." + run);
@@ -163,7 +219,12 @@ int expand(const std::filesystem::path& preset_path, const std::filesystem::path
     mk << "# Generated from " << preset << " by edpreset; edit the preset, not this file.\n"
        << "PRESET_SOURCES := " << join(sources) << "\n"
        << "PRESET_RUNS := " << join(run_names) << "\n"
-       << "PRESET_SHEARED := " << join(sheared) << "\n";
+       << "PRESET_SHEARED := " << join(sheared) << "\n"
+       << "PRESET_OUTCOME_RUNS := " << join(outcome_runs) << "\n"
+       << "PRESET_REPORT := " << (doc["report"].value_or(true) ? "yes" : "") << "\n";
+    if (doc.contains("report") && !doc["report"].is_boolean())
+        throw PresetError(preset + ": report must be true or false (whether the preset makes its own report)");
+    for (const auto& [sweep, members] : sweep_runs) mk << "PRESET_SWEEP_" << sweep << " := " << join(members) << "\n";
     std::vector<std::string> figure_names;
     if (figures)
         for (const auto& [key, value] : *figures) {
@@ -175,7 +236,7 @@ int expand(const std::filesystem::path& preset_path, const std::filesystem::path
             std::vector<std::string> members;
             for (const auto& item : *list) {
                 const auto run = item.value<std::string>();
-                if (!run || !runs->contains(*run))
+                if (!run || std::find(run_names.begin(), run_names.end(), *run) == run_names.end())
                     throw PresetError(preset + ": figures." + figure + " names a run that [runs] does not define" +
                                       (run ? " ('" + *run + "')" : std::string()));
                 members.push_back(*run);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Fills the report template (study/report.md) with numbers from a preset's tables.
 
-    report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md
+    report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md [METHODS_DIR]
 
 The template's `{{key}}` placeholders are replaced by values computed here from the tables in
 PRESET_DIR/tables and the configs in PRESET_DIR/configs; `{{table:name}}` by a Markdown table.
@@ -54,6 +54,8 @@ def number(x, digits=3):
         return x
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return '--'
+    if float(x).is_integer() and abs(x) < 1e7:
+        return str(int(x))
     if x != 0 and (abs(x) >= 1e5 or abs(x) < 1e-3):
         mantissa, exponent = f'{x:.{digits - 1}e}'.split('e')
         return f'${mantissa}\\times 10^{{{int(exponent)}}}$'
@@ -79,9 +81,10 @@ def phi_text(run):
 
 
 class Study:
-    def __init__(self, directory, preset):
+    def __init__(self, directory, preset, methods=None):
         self.dir = Path(directory)
         self.preset = preset
+        self.methods = Path(methods) if methods else None
         tables = self.dir / 'tables'
         self.summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
         self.timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
@@ -290,12 +293,90 @@ class Study:
         return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
 
 
+class Methods:
+    """The methods preset's results, shown in the paper's report (sections 'starts' and 'stability')."""
+
+    def __init__(self, directory):
+        self.dir = Path(directory)
+        tables = self.dir / 'tables'
+        self.summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
+        self.stability = Table(tables / 'stability.tsv').records()
+        self.tails = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.summary if (tables / f'fit-tail-{r}.tsv').exists()}
+        self.vacf = {r: Table(tables / f'vacf-{r}.tsv') for r in self.summary}
+        self.configs = {p.stem: tomllib.loads(p.read_text()) for p in sorted((self.dir / 'configs').glob('*.toml'))}
+
+    def protocol(self, run):
+        """N and the run lengths of one run, as the captions state them."""
+        c = self.configs[run]
+        return (f"N = {c['system']['particles']}, {number(c['run']['equilibration'])} + "
+                f"{number(c['run']['production'])} collisions per particle")
+
+    def figure(self, name):
+        return f'../{self.dir.name}/figures/{name}.pdf'
+
+    def section_starts(self):
+        rows = []
+        for r in sorted(self.summary):
+            s = self.summary[r]
+            v = self.vacf[r]
+            psi, err, t = v.column('psi'), v.column('psi_err'), v.column('t')
+            k_min = min(range(len(t)), key=lambda k: psi[k])
+            tail = self.tails.get(r)
+            rows.append([r, phi_text(s), number(s['Z']), number(s['Z_CS']), number(s['Q6']),
+                         'yes' if s['crystallised'] == 1 else 'no', f'{with_error(psi[k_min], err[k_min])} at $t$ = {number(t[k_min])}',
+                         with_error(tail.first('alpha'), tail.first('alpha_err')) if tail else '--'])
+        table = markdown_table(['run', '$\\phi$', '$Z$', '$Z_{CS}$', '$Q_6$', 'crystal', 'most negative $\\psi$',
+                                'tail $\\alpha$'], rows)
+        phis = ' and '.join(sorted({phi_text(s) for s in self.summary.values()}))
+        return (f'![$|\\psi(t)|$ of elastic spheres at $\\phi$ = {phis} from the paper\'s FCC start and from '
+                f'random positions grown to $\\phi$ (Lubachevsky–Stillinger), {self.protocol(sorted(self.summary)[0])}, '
+                f'drawn as Fig. 3a. What to see: whether the two starts give the same $\\psi$; the '
+                f'structure column below says which runs were crystals.]({self.figure("starts")})\n\n' + table +
+                '\n\n$Z$ far above Carnahan–Starling with $Q_6$ near zero is a compressed glassy packing that has not '
+                'relaxed; $Q_6 > 0.2$ a crystal. The paper\'s Fig. 3a curves are those of whichever state its runs were in: '
+                'it does not report their structure.')
+
+    def section_stability(self):
+        counts = {}
+        for row in self.stability:
+            key = ('TC' if row['tc_time'] > 0 else 'no TC', row['verdict'])
+            counts[key] = counts.get(key, 0) + 1
+        rows = []
+        for tc in ('no TC', 'TC'):
+            rows.append([tc] + [str(counts.get((tc, v), 0)) for v in ('steady', 'clustered', 'ordered', 'collapse', 'overlap', 'failed')])
+        table = markdown_table(['model', 'steady', 'clustered', 'ordered', 'collapse', 'overlap', 'failed'], rows)
+        worst = max((row['max_overlap'] for row in self.stability if math.isfinite(row['max_overlap'])), default=float('nan'))
+        paper = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
+        paper_ok = all(row['verdict'] == 'steady' for row in paper)
+        first = self.stability[0]['run']
+        tc = max(row['tc_time'] for row in self.stability)
+        return (f'![Sheared runs ({self.protocol(first)}, $\\dot\\gamma$ = {number(self.configs[first]["dynamics"]["shear_rate"])}, '
+                f'start {self.configs[first]["system"]["start"]}) over restitution and packing fraction, without (left) and with (right) the TC model ($t_c$ = {number(tc)}). What to see: '
+                f'where event-driven dynamics of inelastic spheres stops working (inelastic collapse) and what the TC '
+                f'model buys.]({self.figure("stability")})\n\n' + table +
+                f'\n\nLargest overlap in any completed run: {number(worst)} d. The paper\'s state points '
+                f'($e$ = 0.9, $\\phi \\le 0.59$) are {"all steady, without and with TC" if paper_ok else "not all steady: see the map"}. '
+                'Rules (study/stability.py): collapse and overlap are the engine\'s own errors; ordered means a final '
+                '$Q_6 > 0.2$; clustered a sphere count over 10 slabs in $y$ spread more than three times a random one\'s. '
+                'Runs this short see only fast instabilities: clustering that grows over longer times, or in boxes '
+                'larger than the instability length, is not excluded.')
+
+
 def fill(template, study):
     values = study.values()
     tables = {name[len('table_'):]: getattr(study, name) for name in dir(study) if name.startswith('table_')}
+    methods = Methods(study.methods) if study.methods and (study.methods / 'tables' / 'stability.tsv').exists() else None
+    not_built = ('*Not built: this report was made without the `methods` preset (`make all` builds it for the '
+                 'paper preset; `make all PRESET=methods` alone).*')
+    for name in ('starts', 'stability'):
+        tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
 
     def replace(match):
         key = match.group(1).strip()
+        if key.startswith('section:'):
+            if key not in tables:
+                raise SystemExit(f'report.py: the template asks for {key!r}, which is not a known section')
+            return tables[key]()
         if key.startswith('table:'):
             name = key[len('table:'):]
             if name not in tables:
@@ -309,10 +390,10 @@ def fill(template, study):
 
 
 def main():
-    if len(sys.argv) != 5:
-        raise SystemExit('usage: report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT')
+    if len(sys.argv) not in (5, 6):
+        raise SystemExit('usage: report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT [METHODS_DIR]')
     template = Path(sys.argv[1]).read_text()
-    text = fill(template, Study(sys.argv[2], sys.argv[3]))
+    text = fill(template, Study(sys.argv[2], sys.argv[3], sys.argv[5] if len(sys.argv) == 6 else None))
     partial = Path(sys.argv[4] + '.partial')
     partial.write_text(text)
     partial.replace(sys.argv[4])

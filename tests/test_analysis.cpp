@@ -221,3 +221,14 @@ TEST(Order, PlanarQ6OfRandomPointsStaysNearTheNoiseFloor) {
     gsl_rng_free(rng);
     EXPECT_EQ(within, slabs);
 }
+
+TEST(Summary, DensityContrastSeesBandsAndNotAUniformLayout) {
+    // Ten spheres in each of ten slabs: no contrast. All of them in one slab: std/mean = 3.
+    std::vector<double> uniform, banded;
+    for (int i = 0; i < 100; ++i) {
+        uniform.insert(uniform.end(), {0.5, (i % 10 + 0.5) * 1.0, 0.5});
+        banded.insert(banded.end(), {0.5, 4.5, 0.5});
+    }
+    EXPECT_NEAR(analysis::density_contrast(uniform, 10.0), 0.0, 1e-12);
+    EXPECT_NEAR(analysis::density_contrast(banded, 10.0), 3.0, 1e-12);
+}
