@@ -179,6 +179,13 @@ $(P)/tables/stability-runs.tsv: $(OUTCOMES) $(EDSTAT)
 $(P)/tables/stability.tsv: $(P)/tables/stability-runs.tsv $(OUTCOMES) study/stability.py
 	$(PYTHON) study/stability.py $(P) $(PRESET_OUTCOME_RUNS)
 
+# Cost against error over the ladders (sweeps named ladder-*): wall-clock seconds inside, so
+# like timing.tsv it is shown but not hashed.
+LADDER := $(foreach sweep,$(filter PRESET_SWEEP_ladder-%,$(.VARIABLES)),$($(sweep)))
+$(P)/tables/cost_error.tsv: $(P)/tables/summary.tsv $(P)/tables/timing.tsv study/cost_error.py \
+    $(LADDER:%=$(P)/tables/vacf-%.tsv) $(patsubst %,$(P)/tables/fit-exp-%.tsv,$(filter $(SHEARED),$(LADDER)))
+	$(PYTHON) study/cost_error.py $(P)
+
 RUN_TABLES := $(foreach kind,vacf msd q6,$(ANALYSED:%=$(P)/tables/$(kind)-%.tsv))
 FIT_TABLES := $(foreach kind,exp power exptail,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
@@ -198,14 +205,17 @@ FIGURE_TABLES_components = $(PRESET_FIGURE_components:%=$(P)/tables/vacf-%.tsv)
 FIGURE_TABLES_starts = $(PRESET_FIGURE_starts:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_starts:%=$(P)/tables/fit-tail-%.tsv)
 FIGURE_SCRIPT_starts = fig3a
 FIGURE_TABLES_stability = $(P)/tables/stability.tsv
-FIGURES := $(PRESET_FIGURES:%=$(P)/figures/%.pdf) $(if $(PRESET_OUTCOME_RUNS),$(P)/figures/stability.pdf)
+FIGURE_TABLES_cost_error = $(P)/tables/cost_error.tsv
+# Figures every preset with such runs gets: the stability map (outcome sweeps), cost against error (ladders).
+DERIVED_FIGURES := $(if $(PRESET_OUTCOME_RUNS),stability) $(if $(LADDER),cost_error)
+FIGURES := $(PRESET_FIGURES:%=$(P)/figures/%.pdf) $(DERIVED_FIGURES:%=$(P)/figures/%.pdf)
 
 define figure_rule
 $(P)/figures/$(1).pdf $(P)/figures/$(1).png &: figures/$(or $(FIGURE_SCRIPT_$(1)),$(1)).gp figures/common.gp $$(FIGURE_TABLES_$(1))
 	@mkdir -p $(P)/figures
 	gnuplot -c figures/$(or $(FIGURE_SCRIPT_$(1)),$(1)).gp $(P)/figures/$(1) $$(FIGURE_TABLES_$(1))
 endef
-$(foreach figure,$(PRESET_FIGURES) $(if $(PRESET_OUTCOME_RUNS),stability),$(eval $(call figure_rule,$(figure))))
+$(foreach figure,$(PRESET_FIGURES) $(DERIVED_FIGURES),$(eval $(call figure_rule,$(figure))))
 
 # ---------------------------------------------------------------- report
 
@@ -216,7 +226,8 @@ $(foreach figure,$(PRESET_FIGURES) $(if $(PRESET_OUTCOME_RUNS),stability),$(eval
 REPORT_DATE ?= 1767225600
 METHODS := $(OUT)/methods
 METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METHODS)/tables/summary.tsv \
-                    $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf)
+                    $(METHODS)/tables/cost_error.tsv $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf \
+                    $(METHODS)/figures/cost_error.pdf)
 $(P)/report.pdf: study/report.md study/report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(METHODS_INPUTS)
 	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),$(METHODS))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \

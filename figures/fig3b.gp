@@ -10,14 +10,15 @@ set format x '10^{%L}'
 set xlabel '{/Symbol g}t  (strain; {/Symbol g} = shear rate)'
 set ylabel '{/Symbol y}(t)'
 set yrange [1e-4:1.5]
-set xrange [0.004:*]
+set xrange [0.004:30]
 set key bottom left
 set title 'Sheared inelastic spheres, e = 0.9 (open symbols: {/Symbol y} < 0; points > 2 errors from 0)'
-# Guide lines through the first run's psi at the end of its exponential fit window.
-fit1 = ARGV[n + 2]
-g0 = field(fit1, 't_max') / 2
-a0 = field(fit1, 'A') * exp(-g0 / field(fit1, 'tau'))
-guide(g, slope) = g >= g0 / 3 && g <= g0 * 10 ? a0 * (g / g0) ** (-slope) : NaN
+# Guide lines through the first run's psi where it first falls below 0.1 (the start of its tail).
+first = ARGV[2]
+anchor = system(sprintf("awk -v x=%d -v p=%d '!/^#/ && $p < 0.1 { print $x, $p; exit }' '%s'", col(first, 'shear_strain'), col(first, 'psi'), first))
+g0 = real(word(anchor, 1))
+a0 = real(word(anchor, 2))
+guide(g, slope) = g >= g0 && g <= g0 * 30 ? a0 * (g / g0) ** (-slope) : NaN
 # Column numbers and fit parameters are looked up once here, not per data row.
 array c_x[n]; array c_psi[n]; array c_err[n]; array label[n]; array t2[n]; array amplitude[n]; array tau[n]
 do for [k = 1:n] {

@@ -362,13 +362,111 @@ class Methods:
                 'larger than the instability length, is not excluded.')
 
 
+def cost_error_rows(methods_dir):
+    """cost_error.tsv as dicts (value columns as floats)."""
+    return Table(Path(methods_dir) / 'tables' / 'cost_error.tsv').records()
+
+
+def scaling(rows, quantity, n):
+    """Slope of log(error) against log(cpu_s) over one N's production ladder (-1/2 for plain averaging)."""
+    points = [(math.log(r['cpu_s']), math.log(r['error'])) for r in rows
+              if r['quantity'] == quantity and r['N'] == n and r['error'] > 0 and math.isfinite(r['error'])]
+    if len(points) < 2:
+        return float('nan')
+    mx = sum(p[0] for p in points) / len(points)
+    my = sum(p[1] for p in points) / len(points)
+    sxx = sum((p[0] - mx) ** 2 for p in points)
+    return sum((p[0] - mx) * (p[1] - my) for p in points) / sxx if sxx > 0 else float('nan')
+
+
+def section_cost_error(self):
+    rows = cost_error_rows(self.dir)
+    sizes = sorted({int(r['N']) for r in rows})
+    longest = max(r['production'] for r in rows)
+    table_rows = []
+    for q in dict.fromkeys(r['quantity'] for r in rows):
+        line = [q.replace('_', ' ')]
+        for n in sizes:
+            pick = [r for r in rows if r['quantity'] == q and r['N'] == n and r['production'] == longest]
+            if not pick:
+                line.append('--')
+                continue
+            r = pick[0]
+            shown = with_error(r['value'], r['error']) if math.isfinite(r['error']) else number(r['value'])
+            line.append(shown + (f" (dist. {number(r['distance'], 2)})" if math.isfinite(r['distance']) else ''))
+        line.append(number(scaling(rows, q, self.study_n), 2))
+        table_rows.append(line)
+    table = markdown_table(['quantity'] + [f'N = {n}' for n in sizes] + [f'error $\\propto$ cost$^{{x}}$, N = {self.study_n}'],
+                           table_rows)
+    return (f'![Statistical error (filled) and distance to the reference (open) of each quantity against the CPU '
+            f'seconds of its run, over production lengths up to {number(longest)} collisions per particle and '
+            f'N = {", ".join(str(n) for n in sizes)}. References: Carnahan–Starling for $Z$, otherwise the largest, '
+            f'longest run. What to see: errors fall as cost$^{{-1/2}}$ where averaging is all that matters; a distance '
+            f'that stays above the error marks a bias (finite size, or too short an equilibration).]'
+            f'({self.figure("cost_error")})\n\n'
+            f'Values at the longest production, by system size (distance to the reference in brackets), and the '
+            f'fitted scaling exponent of the error with cost at N = {self.study_n}:\n\n' + table +
+            f'\n\nThis report\'s runs (N = {self.study_n}, {number(self.study_production)} collisions per particle) '
+            f'cost about {number(self.study_production / longest, 2)} times the longest run of the same N here, so '
+            f'their statistical errors are about {number(math.sqrt(longest / self.study_production), 2)} of those in '
+            f'the N = {self.study_n} column.')
+
+
+def section_model(self):
+    """For each figure: the model and sizes used, and the evidence that more would not change it."""
+    rows = cost_error_rows(self.dir)
+    longest = max(r['production'] for r in rows)
+
+    def finite_size(case_quantity):
+        pick = [r for r in rows if r['quantity'] == case_quantity and r['N'] == self.study_n and r['production'] == longest]
+        if not pick or not math.isfinite(pick[0]['distance']):
+            return 'not measured'
+        r = pick[0]
+        sigma = r['distance'] / r['error'] if r['error'] > 0 else float('nan')
+        largest = max(int(x['N']) for x in rows)
+        return (f"{case_quantity}: N = {self.study_n} differs from N = {largest} by {number(r['distance'], 2)}, "
+                f"{number(100 * r['distance'] / abs(r['value']), 2)} % of the value ({number(sigma, 2)} errors)")
+
+    steady = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
+    tc_needed = any(row['verdict'] != 'steady' for row in steady if row['tc_time'] == 0)
+    crystals = [r for r, s in sorted(self.summary.items()) if s['crystallised'] == 1 and not r.startswith('ladder')]
+    sheared_q = next((r['quantity'] for r in rows if r['case'] == 'sheared' and r['quantity'].startswith('psi')), None)
+    elastic_q = next((r['quantity'] for r in rows if r['case'] == 'elastic' and r['quantity'].startswith('psi')), None)
+    table = [
+        ['3a (elastic $\\psi$)', f'smooth elastic spheres, N = {self.study_n}, FCC start',
+         finite_size(elastic_q) + '; the tail past the sound crossing time of the box is cut off at any N this size'],
+        ['3b, components (sheared $\\psi$)', f'smooth spheres, e = 0.9, Lees–Edwards, N = {self.study_n}, no TC',
+         finite_size(sheared_q) + '; ' + ('TC needed at the paper\'s state points' if tc_needed else
+                                          'the stability map finds the paper\'s state points steady without TC')],
+        ['4 (MSD)', 'as 3b', f'the MSD tables reach $\\dot\\gamma t$ = {number(self.msd_reach, 2)}, the crossover to '
+                             'diffusion is near 1 (claims table: slopes past it)'],
+        ['3a dense runs (start)', 'FCC as the paper; compressed start beside it',
+         'crystalline at the end: ' + (', '.join(crystals) if crystals else 'none') +
+         '; a bigger or longer run does not make the dense elastic state a fluid'],
+        ['all', 'no rotation, gravity or interstitial fluid',
+         'the paper\'s simulations use none of them; the experiment\'s panels that would need them are not reproduced'],
+    ]
+    return markdown_table(['figure', 'model and size used', 'what a bigger or longer model changes (measured)'], table)
+
+
+Methods.section_cost_error = section_cost_error
+Methods.section_model = section_model
+
+
 def fill(template, study):
     values = study.values()
     tables = {name[len('table_'):]: getattr(study, name) for name in dir(study) if name.startswith('table_')}
     methods = Methods(study.methods) if study.methods and (study.methods / 'tables' / 'stability.tsv').exists() else None
     not_built = ('*Not built: this report was made without the `methods` preset (`make all` builds it for the '
                  'paper preset; `make all PRESET=methods` alone).*')
-    for name in ('starts', 'stability'):
+    if methods and not (methods.dir / 'tables' / 'cost_error.tsv').exists():
+        methods = None
+    if methods:  # the report's own protocol, for the comparison with the methods runs
+        first = study.configs[study.runs[0]]
+        methods.study_n = first['system']['particles']
+        methods.study_production = first['run']['production']
+        methods.msd_reach = min((max(study.msd[r].column('shear_strain')) for r in study.sheared), default=float('nan'))
+    for name in ('starts', 'stability', 'cost_error', 'model'):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
 
     def replace(match):

@@ -36,7 +36,7 @@ add_dependencies(edstat_tests edsim edstat)
 gtest_discover_tests(edstat_tests PROPERTIES LABELS pipeline)
 
 # The study DAG on the ci preset (make, edpreset, edsim, edstat, gnuplot, pandoc together).
-foreach(case incremental parallel preset-errors)
+foreach(case incremental parallel methods preset-errors)
   add_test(NAME study_${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${case})
   set_tests_properties(study_${case} PROPERTIES LABELS pipeline TIMEOUT 600)

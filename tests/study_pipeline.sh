@@ -6,6 +6,9 @@
 #   byte-identical.
 # CASE parallel: -j1 and -j2 give byte-identical tables, which match figures/data-ci.sha256; a
 #   table altered by one byte makes `make verify` fail, naming that table.
+# CASE methods: the methods preset in miniature (sweeps with outcomes, ladders, starts) and the ci
+#   report with its sections: a collapsing state point is recorded as a collapse, the TC model
+#   lets it run, and the report shows the sections instead of saying they were not built.
 # CASE preset-errors: a bad preset is refused with exit status 2 and a message naming the key.
 set -euo pipefail
 src=$1
@@ -27,6 +30,7 @@ incremental)
   cp "$src/study/presets/ci.toml" "$src/study/presets/paper.toml" "$work/presets/"
   preset="$work/presets/ci.toml"
   study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/first.log" 2>&1 || { cat "$work/first.log"; fail "first build"; }
+  grep -q 'Not built' "$work/out/ci/report.filled.md" || fail "a report without the methods preset must say so"
   stamps "$work/out/ci" > "$work/before"
   study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/second.log" 2>&1 || { cat "$work/second.log"; fail "second build"; }
   stamps "$work/out/ci" > "$work/after"
@@ -72,6 +76,44 @@ parallel)
   printf 'x' | dd of="$table" bs=1 seek=$(( $(stat -c %s "$table") / 2 )) conv=notrunc status=none
   if study "$work/parallel" verify > "$work/altered.log" 2>&1; then fail "verify passed with an altered table"; fi
   grep -q 'tables/q6-sheared-050.tsv: FAILED' "$work/altered.log" || { cat "$work/altered.log"; fail "verify did not name the altered table"; }
+  ;;
+methods)
+  mkdir -p "$work/presets"
+  cp "$src/study/presets/methods.toml" "$work/presets/methods-full.toml"
+  cat > "$work/presets/methods.toml" <<'TOML'
+base = "methods-full.toml"
+[defaults.system]
+particles = 108
+[defaults.run]
+equilibration = 50.0
+production = 200.0
+[sweeps.stability.vary]
+e = { key = "dynamics.restitution", values = [0.3, 0.9] }
+phi = { key = "system.packing_fraction", values = [0.3, 0.59] }
+[sweeps.ladder-elastic.vary]
+n = { key = "system.particles", values = [108, 256] }
+prod = { key = "run.production", values = [100.0, 300.0] }
+[sweeps.ladder-sheared.vary]
+n = { key = "system.particles", values = [108, 256] }
+prod = { key = "run.production", values = [100.0, 300.0] }
+TOML
+  for run in elastic-056-compressed elastic-059-compressed elastic-056-fcc elastic-059-fcc; do
+    printf '[runs.%s.run]\nequilibration = 20.0\nproduction = 300.0\n' "$run" >> "$work/presets/methods.toml"
+  done
+  study "$work/out" -j2 PRESET=methods PRESET_FILE="$work/presets/methods.toml" study > "$work/methods.log" 2>&1 ||
+    { cat "$work/methods.log"; fail "the methods preset"; }
+  stability="$work/out/methods/tables/stability.tsv"
+  grep -q $'^stability-e0.3-phi0.59-tc0.0\t.*\tcollapse\t' "$stability" || { cat "$stability"; fail "e = 0.3, phi = 0.59 without TC did not collapse"; }
+  grep -q $'^stability-e0.3-phi0.59-tc1e-04\t.*\tsteady\t' "$stability" || { cat "$stability"; fail "the TC model did not let e = 0.3, phi = 0.59 run on"; }
+  grep -q 'inelastic collapse' "$work/out/methods/outcomes/stability-e0.3-phi0.59-tc0.0.txt" || fail "the outcome lacks the engine's message"
+  for figure in stability cost_error starts; do
+    [ -s "$work/out/methods/figures/$figure.pdf" ] || fail "figure $figure of the methods preset is missing"
+  done
+  study "$work/out" -j2 INCLUDE_METHODS=1 study > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "the ci report with methods"; }
+  filled="$work/out/ci/report.filled.md"
+  grep -q 'Not built' "$filled" && fail "the report says the methods sections were not built"
+  grep -q 'figures/stability.pdf' "$filled" || fail "the report does not show the stability map"
+  grep -q 'figures/cost_error.pdf' "$filled" || fail "the report does not show the cost-error chart"
   ;;
 preset-errors)
   edpreset="$build/study/edpreset"

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""Cost against error over the methods preset's ladders of system size and production length.
+
+    cost_error.py PRESET_DIR   -> PRESET_DIR/tables/cost_error.tsv (one row per run and quantity)
+
+For each quantity a figure of the paper rests on: its value, its statistical error (the jackknife
+error of the tables, where the table has one) and its distance to a reference: Carnahan-Starling
+for Z, otherwise the ladder's most expensive run (largest N, longest production), whose own
+distance is then zero by construction and is left out. The cost is the run's wall-clock seconds
+on one core (from timing.tsv), so this table is not reproducible byte for byte and is not hashed.
+"""
+import math
+import sys
+import tomllib
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from report import Table  # noqa: E402
+
+# (ladder, quantity, how to read it from a run's tables) - lags in the table's own time column
+LAGS = {'elastic': ('t', [0.1, 0.5]), 'sheared': ('shear_strain', [0.05, 0.1])}
+
+
+def at_lag(vacf, column, x):
+    """psi and its error at the tabulated lag nearest to x."""
+    xs = vacf.column(column)
+    k = min(range(len(xs)), key=lambda i: abs(xs[i] - x))
+    return vacf.column('psi')[k], vacf.column('psi_err')[k]
+
+
+def quantities(case, run, tables, summary):
+    out = []
+    vacf = Table(tables / f'vacf-{run}.tsv')
+    column, lags = LAGS[case]
+    for x in lags:
+        value, error = at_lag(vacf, column, x)
+        out.append((f'psi({column}={x:g})', value, error))
+    s = summary[run]
+    if case == 'elastic':
+        out.append(('Z', s['Z'], float('nan')))
+        out.append(('D', s['D'], float('nan')))
+    else:
+        fit = Table(tables / f'fit-exp-{run}.tsv')
+        out.append(('tau', fit.first('tau'), fit.first('tau_err')))
+        out.append(('T_over_shear2', s['T_over_shear2'], float('nan')))
+    return out
+
+
+def main():
+    directory = Path(sys.argv[1])
+    tables = directory / 'tables'
+    summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
+    timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
+    rows = []
+    for case in ('elastic', 'sheared'):
+        runs = sorted(r for r in summary if r.startswith(f'ladder-{case}-'))
+        configs = {r: tomllib.loads((directory / 'configs' / f'{r}.toml').read_text()) for r in runs}
+        size = {r: (configs[r]['system']['particles'], configs[r]['run']['production']) for r in runs}
+        reference = max(runs, key=lambda r: size[r])
+        ref_values = {q: v for q, v, _ in quantities(case, reference, tables, summary)}
+        for r in runs:
+            for q, value, error in quantities(case, r, tables, summary):
+                if q == 'Z':
+                    distance, against = abs(value - summary[r]['Z_CS']), 'Carnahan-Starling'
+                elif r == reference:
+                    distance, against = float('nan'), 'reference'
+                else:
+                    distance, against = abs(value - ref_values[q]), reference
+                rows.append([r, case, size[r][0], size[r][1], timing[r]['wall_s'], q, value, error, distance, against])
+    lines = ['# study/cost_error.py ' + str(directory),
+             '# one row per run and quantity: value, statistical error (jackknife over blocks; nan where the table '
+             'has none), distance to the reference named in the last column',
+             '# cpu_s: wall-clock seconds of the run on one core (timing.tsv): not reproducible, not hashed',
+             '# columns: run case N[1] production[1] cpu_s[s] quantity value error distance reference']
+    for r in rows:
+        lines.append('\t'.join(str(c) if isinstance(c, (str, int)) else repr(float(c)) for c in r))
+    out = tables / 'cost_error.tsv'
+    partial = out.with_suffix('.tsv.partial')
+    partial.write_text('\n'.join(lines) + '\n')
+    partial.replace(out)
+
+
+if __name__ == '__main__':
+    main()
