@@ -10,7 +10,7 @@ set format x '10^{%L}'
 set xlabel 't / {/Symbol t}    ({/Symbol t} = d (m/k_BT)^{1/2})'
 set ylabel '|{/Symbol y}(t)|'
 set yrange [1e-5:1.5]
-set xrange [0.004:*]
+set xrange [0.004:30]
 set key bottom left
 set title 'Elastic spheres at rest: filled {/Symbol y} > 0, open {/Symbol y} < 0 (points > 2 errors from 0)'
 # A t^(-3/2) guide through the first run's tail fit at the window's start.
