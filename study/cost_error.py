@@ -6,7 +6,8 @@
 For each quantity a figure of the paper rests on: its value, its statistical error (the jackknife
 error of the tables, where the table has one) and its distance to a reference: Carnahan-Starling
 for Z, otherwise the ladder's most expensive run (largest N, longest production), whose own
-distance is then zero by construction and is left out. The cost is the run's wall-clock seconds
+distance is then zero by construction and is left out. The correlator ladder (ladder-correlators)
+compares multiple-tau with the exact correlator at equal length: its reference is the exact run. The cost is the run's wall-clock seconds
 on one core (from timing.tsv), so this table is not reproducible byte for byte and is not hashed.
 """
 import math
@@ -18,7 +19,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from report import Table  # noqa: E402
 
 # (ladder, quantity, how to read it from a run's tables) - lags in the table's own time column
-LAGS = {'elastic': ('t', [0.1, 0.5]), 'sheared': ('shear_strain', [0.05, 0.1])}
+LAGS = {'elastic': ('t', [0.1, 0.5]), 'sheared': ('shear_strain', [0.05, 0.1]),
+        'correlators': ('shear_strain', [0.05, 0.1, 0.3])}
 
 
 def at_lag(vacf, column, x):
@@ -39,6 +41,9 @@ def quantities(case, run, tables, summary):
     if case == 'elastic':
         out.append(('Z', s['Z'], float('nan')))
         out.append(('D', s['D'], float('nan')))
+    elif case == 'correlators':
+        fit = Table(tables / f'fit-exp-{run}.tsv')
+        out.append(('tau', fit.first('tau'), fit.first('tau_err')))
     else:
         fit = Table(tables / f'fit-exp-{run}.tsv')
         out.append(('tau', fit.first('tau'), fit.first('tau_err')))
@@ -52,13 +57,17 @@ def main():
     summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
     timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
     rows = []
-    for case in ('elastic', 'sheared'):
+    for case in ('elastic', 'sheared', 'correlators'):
         runs = sorted(r for r in summary if r.startswith(f'ladder-{case}-'))
         configs = {r: tomllib.loads((directory / 'configs' / f'{r}.toml').read_text()) for r in runs}
         size = {r: (configs[r]['system']['particles'], configs[r]['run']['production']) for r in runs}
-        reference = max(runs, key=lambda r: size[r])
-        ref_values = {q: v for q, v, _ in quantities(case, reference, tables, summary)}
         for r in runs:
+            # The reference: the largest, longest run; for the correlator pair, the exact one of equal length.
+            if case == 'correlators':
+                reference = next(x for x in runs if size[x] == size[r] and configs[x]['sample']['correlator'] == 'exact')
+            else:
+                reference = max(runs, key=lambda x: size[x])
+            ref_values = {q: v for q, v, _ in quantities(case, reference, tables, summary)}
             for q, value, error in quantities(case, r, tables, summary):
                 if q == 'Z':
                     distance, against = abs(value - summary[r]['Z_CS']), 'Carnahan-Starling'
@@ -66,7 +75,8 @@ def main():
                     distance, against = float('nan'), 'reference'
                 else:
                     distance, against = abs(value - ref_values[q]), reference
-                rows.append([r, case, size[r][0], size[r][1], timing[r]['wall_s'], q, value, error, distance, against])
+                rows.append([r, case if case != 'correlators' else 'correlators-' + configs[r]['sample']['correlator'],
+                             size[r][0], size[r][1], timing[r]['wall_s'], q, value, error, distance, against])
     lines = ['# study/cost_error.py ' + str(directory),
              '# one row per run and quantity: value, statistical error (jackknife over blocks; nan where the table '
              'has none), distance to the reference named in the last column',

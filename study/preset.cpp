@@ -127,7 +127,9 @@ std::vector<std::pair<std::string, toml::table>> expand_sweep(const std::string&
                 toml::table next = settings;
                 if (!next[key->substr(0, dot)].is_table()) next.insert_or_assign(key->substr(0, dot), toml::table{});
                 next[key->substr(0, dot)].as_table()->insert_or_assign(key->substr(dot + 1), v);
-                grown.emplace_back(run + "-" + std::string(label.str()) + scalar_text(v, here), std::move(next));
+                const auto text = v.value<std::string>();  // names carry a string value bare
+                grown.emplace_back(run + "-" + std::string(label.str()) + (text ? *text : scalar_text(v, here)),
+                                   std::move(next));
             }
         runs = std::move(grown);
     }

@@ -379,8 +379,26 @@ def scaling(rows, quantity, n):
     return sum((p[0] - mx) * (p[1] - my) for p in points) / sxx if sxx > 0 else float('nan')
 
 
+def correlator_table(all_rows):
+    """Multiple-tau against the exact correlator at equal length: value, error, distance, cost."""
+    out = []
+    for r in all_rows:
+        if r['case'] != 'correlators-multitau':
+            continue
+        exact = next(x for x in all_rows if x['case'] == 'correlators-exact' and x['production'] == r['production']
+                     and x['quantity'] == r['quantity'])
+        out.append([r['quantity'].replace('_', ' '), number(r['production']), with_error(r['value'], r['error']),
+                    with_error(exact['value'], exact['error']),
+                    number(r['distance'] / math.hypot(r['error'], exact['error']), 2) if r['error'] > 0 else '--',
+                    number(exact['cpu_s'] / r['cpu_s'], 2)])
+    return markdown_table(['quantity', 'production', 'multiple-tau', 'exact', 'difference / error',
+                           'exact costs (x)'], out)
+
+
 def section_cost_error(self):
-    rows = cost_error_rows(self.dir)
+    all_rows = cost_error_rows(self.dir)
+    rows = [r for r in all_rows if not r['case'].startswith('correlators')]
+    correlator_n = next((int(r['N']) for r in all_rows if r['case'].startswith('correlators')), '--')
     sizes = sorted({int(r['N']) for r in rows})
     longest = max(r['production'] for r in rows)
     table_rows = []
@@ -406,6 +424,8 @@ def section_cost_error(self):
             f'({self.figure("cost_error")})\n\n'
             f'Values at the longest production, by system size (distance to the reference in brackets), and the '
             f'fitted scaling exponent of the error with cost at N = {self.study_n}:\n\n' + table +
+            f'\n\nThe two correlators at equal length (N = {correlator_n}; the exact one keeps every origin up to '
+            'its last lag, the multiple-tau one block-averages its upper levels):\n\n' + correlator_table(all_rows) +
             f'\n\nThis report\'s runs (N = {self.study_n}, {number(self.study_production)} collisions per particle) '
             f'cost about {number(self.study_production / longest, 2)} times the longest run of the same N here, so '
             f'their statistical errors are about {number(math.sqrt(longest / self.study_production), 2)} of those in '
@@ -414,7 +434,7 @@ def section_cost_error(self):
 
 def section_model(self):
     """For each figure: the model and sizes used, and the evidence that more would not change it."""
-    rows = cost_error_rows(self.dir)
+    rows = [r for r in cost_error_rows(self.dir) if not r['case'].startswith('correlators')]
     longest = max(r['production'] for r in rows)
 
     def finite_size(case_quantity):

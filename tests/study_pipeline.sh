@@ -96,6 +96,8 @@ prod = { key = "run.production", values = [100.0, 300.0] }
 [sweeps.ladder-sheared.vary]
 n = { key = "system.particles", values = [108, 256] }
 prod = { key = "run.production", values = [100.0, 300.0] }
+[sweeps.ladder-correlators.vary]
+prod = { key = "run.production", values = [100.0, 300.0] }
 TOML
   for run in elastic-056-compressed elastic-059-compressed elastic-056-fcc elastic-059-fcc; do
     printf '[runs.%s.run]\nequilibration = 20.0\nproduction = 300.0\n' "$run" >> "$work/presets/methods.toml"
