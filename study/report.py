@@ -76,6 +76,18 @@ def markdown_table(header, rows):
     return '\n'.join(lines)
 
 
+def sound_crossing_time(phi, particles, temperature=1.0):
+    """L / c: the time a sound wave takes to cross the box, with the adiabatic sound speed of the
+    Carnahan-Starling fluid, c^2 = T [d(phi Z)/d phi + (2/3) Z^2] (hard spheres: P = rho T Z, c_v = 3/2)."""
+    def z(x):
+        return (1 + x + x * x - x ** 3) / (1 - x) ** 3
+    h = 1e-6
+    d_phi_z = ((phi + h) * z(phi + h) - (phi - h) * z(phi - h)) / (2 * h)
+    c = math.sqrt(temperature * (d_phi_z + 2.0 / 3.0 * z(phi) ** 2))
+    box = (particles * math.pi / (6 * phi)) ** (1 / 3)
+    return box / c
+
+
 def phi_text(run):
     return f"{run['phi']:.2f}"
 
@@ -195,10 +207,12 @@ class Study:
         for r in self.elastic:
             f = self.fit_tail[r]
             alpha, err = f.first('alpha'), f.first('alpha_err')
+            s = self.summary[r]
             rows.append([r, with_error(alpha, err), number((alpha - 1.5) / err, 2), number(f.first('chi2_per_dof')),
-                         f"{number(f.first('t_min'))} .. {number(f.first('t_max'))}"])
+                         f"{number(f.first('t_min'))} .. {number(f.first('t_max'))}",
+                         number(sound_crossing_time(s['phi'], s['N']), 2)])
         return markdown_table(['run', '$\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$', '$(\\alpha - 3/2)/\\sigma$',
-                               '$\\chi^2$/dof', 'window ($t/\\tau$)'], rows)
+                               '$\\chi^2$/dof', 'window ($t/\\tau$)', '$L/c$ ($\\tau$)'], rows)
 
     def table_q6(self):
         rows = []
