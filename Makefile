@@ -176,13 +176,13 @@ $(P)/tables/stability-runs.tsv: $(OUTCOMES) $(EDSTAT)
 	@mkdir -p $(@D)
 	cd $(P) && completed=$$(LC_ALL=C grep -l '^status 0$$' $(sort $(OUTCOMES:$(P)/%=%)) | sed 's|^outcomes/\(.*\)\.txt$$|runs/\1.h5|'); \
 	  $(abspath $(EDSTAT)) summary --no-wall-clock $$completed -o tables/stability-runs.tsv
-$(P)/tables/stability.tsv: $(P)/tables/stability-runs.tsv $(OUTCOMES) study/stability.py
+$(P)/tables/stability.tsv: $(P)/tables/stability-runs.tsv $(OUTCOMES) study/stability.py study/tables.py
 	$(PYTHON) study/stability.py $(P) $(PRESET_OUTCOME_RUNS)
 
 # Cost against error over the ladders (sweeps named ladder-*): wall-clock seconds inside, so
 # like timing.tsv it is shown but not hashed.
 LADDER := $(foreach sweep,$(filter PRESET_SWEEP_ladder-%,$(.VARIABLES)),$($(sweep)))
-$(P)/tables/cost_error.tsv: $(P)/tables/summary.tsv $(P)/tables/timing.tsv study/cost_error.py \
+$(P)/tables/cost_error.tsv: $(P)/tables/summary.tsv $(P)/tables/timing.tsv study/cost_error.py study/tables.py \
     $(LADDER:%=$(P)/tables/vacf-%.tsv) $(patsubst %,$(P)/tables/fit-exp-%.tsv,$(filter $(SHEARED),$(LADDER)))
 	$(PYTHON) study/cost_error.py $(P)
 
@@ -228,7 +228,7 @@ METHODS := $(OUT)/methods
 METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METHODS)/tables/summary.tsv \
                     $(METHODS)/tables/cost_error.tsv $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf \
                     $(METHODS)/figures/cost_error.pdf)
-$(P)/report.pdf: study/report.md study/report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(METHODS_INPUTS)
+$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(METHODS_INPUTS)
 	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),$(METHODS))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pandoc report.filled.md --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf

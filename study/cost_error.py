@@ -16,7 +16,7 @@ import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from report import Table  # noqa: E402
+from tables import Table  # noqa: E402
 
 # (ladder, quantity, how to read it from a run's tables) - lags in the table's own time column
 LAGS = {'elastic': ('t', [0.1, 0.5]), 'sheared': ('shear_strain', [0.05, 0.1]),

@@ -6,7 +6,8 @@
 The template's `{{key}}` placeholders are replaced by values computed here from the tables in
 PRESET_DIR/tables and the configs in PRESET_DIR/configs; `{{table:name}}` by a Markdown table.
 A placeholder this script cannot fill is an error: no number in the report is typed by hand.
-The claims of the paper are judged here, each with the rule used stated beside the verdict.
+The claims of the paper are judged here, each with the rule used stated beside the verdict; the
+methods preset's sections come from methods_report.py, tables are read by tables.py.
 """
 import math
 import re
@@ -14,66 +15,8 @@ import sys
 import tomllib
 from pathlib import Path
 
-
-class Table:
-    """An edstat table: '#' notes, a '# columns:' line, then tab-separated rows."""
-
-    def __init__(self, path):
-        self.path = Path(path)
-        self.notes, self.rows = [], []
-        for line in self.path.read_text().splitlines():
-            if line.startswith('# columns:'):
-                # names with optional [unit]; a unit may hold spaces, as in Pxx[m/(d tau^2)]
-                self.names = re.findall(r'([^\s\[]+)(?:\[[^\]]*\])?', line[len('# columns:'):])
-            elif line.startswith('#'):
-                self.notes.append(line[2:])
-            elif line.strip():
-                self.rows.append([self.parse(v) for v in line.split('\t')])
-
-    @staticmethod
-    def parse(text):
-        try:
-            return float(text)
-        except ValueError:
-            return text
-
-    def column(self, name):
-        k = self.names.index(name)
-        return [row[k] for row in self.rows]
-
-    def first(self, name):
-        return self.rows[0][self.names.index(name)]
-
-    def records(self):
-        return [dict(zip(self.names, row)) for row in self.rows]
-
-
-def number(x, digits=3):
-    """A number as the report prints it: significant digits, TeX-safe."""
-    if isinstance(x, str):
-        return x
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return '--'
-    if float(x).is_integer() and abs(x) < 1e7:
-        return str(int(x))
-    if x != 0 and (abs(x) >= 1e5 or abs(x) < 1e-3):
-        mantissa, exponent = f'{x:.{digits - 1}e}'.split('e')
-        return f'${mantissa}\\times 10^{{{int(exponent)}}}$'
-    return f'{x:.{digits}g}'
-
-
-def with_error(value, error):
-    """value +- error, the value rounded to the error's second significant digit."""
-    if error is None or not math.isfinite(error) or error <= 0:
-        return number(value)
-    decimals = max(0, 1 - int(math.floor(math.log10(error))))
-    return f'${value:.{decimals}f} \\pm {error:.{decimals}f}$'
-
-
-def markdown_table(header, rows):
-    lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
-    lines += ['| ' + ' | '.join(str(c) for c in row) + ' |' for row in rows]
-    return '\n'.join(lines)
+from methods_report import Methods
+from tables import Table, markdown_table, number, phi_text, with_error
 
 
 def sound_crossing_time(phi, particles, temperature=1.0):
@@ -86,10 +29,6 @@ def sound_crossing_time(phi, particles, temperature=1.0):
     c = math.sqrt(temperature * (d_phi_z + 2.0 / 3.0 * z(phi) ** 2))
     box = (particles * math.pi / (6 * phi)) ** (1 / 3)
     return box / c
-
-
-def phi_text(run):
-    return f"{run['phi']:.2f}"
 
 
 class Study:
@@ -305,186 +244,6 @@ class Study:
                   lambda r: all(self.q6[r][p]['q6'] < 1.5 * self.q6[r][p]['noise_floor'] for p in ('xz', 'xy')),
                   '$q_6$ below 1.5 times the noise floor of a random arrangement')
         return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
-
-
-class Methods:
-    """The methods preset's results, shown in the paper's report (sections 'starts' and 'stability')."""
-
-    def __init__(self, directory):
-        self.dir = Path(directory)
-        tables = self.dir / 'tables'
-        self.summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
-        self.stability = Table(tables / 'stability.tsv').records()
-        self.tails = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.summary if (tables / f'fit-tail-{r}.tsv').exists()}
-        self.vacf = {r: Table(tables / f'vacf-{r}.tsv') for r in self.summary}
-        self.configs = {p.stem: tomllib.loads(p.read_text()) for p in sorted((self.dir / 'configs').glob('*.toml'))}
-
-    def protocol(self, run):
-        """N and the run lengths of one run, as the captions state them."""
-        c = self.configs[run]
-        return (f"N = {c['system']['particles']}, {number(c['run']['equilibration'])} + "
-                f"{number(c['run']['production'])} collisions per particle")
-
-    def figure(self, name):
-        return f'../{self.dir.name}/figures/{name}.pdf'
-
-    def section_starts(self):
-        rows = []
-        for r in sorted(self.summary):
-            s = self.summary[r]
-            v = self.vacf[r]
-            psi, err, t = v.column('psi'), v.column('psi_err'), v.column('t')
-            k_min = min(range(len(t)), key=lambda k: psi[k])
-            tail = self.tails.get(r)
-            rows.append([r, phi_text(s), number(s['Z']), number(s['Z_CS']), number(s['Q6']),
-                         'yes' if s['crystallised'] == 1 else 'no', f'{with_error(psi[k_min], err[k_min])} at $t$ = {number(t[k_min])}',
-                         with_error(tail.first('alpha'), tail.first('alpha_err')) if tail else '--'])
-        table = markdown_table(['run', '$\\phi$', '$Z$', '$Z_{CS}$', '$Q_6$', 'crystal', 'most negative $\\psi$',
-                                'tail $\\alpha$'], rows)
-        phis = ' and '.join(sorted({phi_text(s) for s in self.summary.values()}))
-        return (f'![$|\\psi(t)|$ of elastic spheres at $\\phi$ = {phis} from the paper\'s FCC start and from '
-                f'random positions grown to $\\phi$ (Lubachevsky–Stillinger), {self.protocol(sorted(self.summary)[0])}, '
-                f'drawn as Fig. 3a. What to see: whether the two starts give the same $\\psi$; the '
-                f'structure column below says which runs were crystals.]({self.figure("starts")})\n\n' + table +
-                '\n\n$Z$ far above Carnahan–Starling with $Q_6$ near zero is a compressed glassy packing that has not '
-                'relaxed; $Q_6 > 0.2$ a crystal. The paper\'s Fig. 3a curves are those of whichever state its runs were in: '
-                'it does not report their structure.')
-
-    def section_stability(self):
-        counts = {}
-        for row in self.stability:
-            key = ('TC' if row['tc_time'] > 0 else 'no TC', row['verdict'])
-            counts[key] = counts.get(key, 0) + 1
-        rows = []
-        for tc in ('no TC', 'TC'):
-            rows.append([tc] + [str(counts.get((tc, v), 0)) for v in ('steady', 'clustered', 'ordered', 'collapse', 'overlap', 'failed')])
-        table = markdown_table(['model', 'steady', 'clustered', 'ordered', 'collapse', 'overlap', 'failed'], rows)
-        worst = max((row['max_overlap'] for row in self.stability if math.isfinite(row['max_overlap'])), default=float('nan'))
-        paper = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
-        paper_ok = all(row['verdict'] == 'steady' for row in paper)
-        first = self.stability[0]['run']
-        tc = max(row['tc_time'] for row in self.stability)
-        return (f'![Sheared runs ({self.protocol(first)}, $\\dot\\gamma$ = {number(self.configs[first]["dynamics"]["shear_rate"])}, '
-                f'start {self.configs[first]["system"]["start"]}) over restitution and packing fraction, without (left) and with (right) the TC model ($t_c$ = {number(tc)}). What to see: '
-                f'where event-driven dynamics of inelastic spheres stops working (inelastic collapse) and what the TC '
-                f'model buys.]({self.figure("stability")})\n\n' + table +
-                f'\n\nLargest overlap in any completed run: {number(worst)} d. The paper\'s state points '
-                f'($e$ = 0.9, $\\phi \\le 0.59$) are {"all steady, without and with TC" if paper_ok else "not all steady: see the map"}. '
-                'Rules (study/stability.py): collapse and overlap are the engine\'s own errors; ordered means a final '
-                '$Q_6 > 0.2$; clustered a sphere count over 10 slabs in $y$ spread more than three times a random one\'s. '
-                'Runs this short see only fast instabilities: clustering that grows over longer times, or in boxes '
-                'larger than the instability length, is not excluded.')
-
-
-def cost_error_rows(methods_dir):
-    """cost_error.tsv as dicts (value columns as floats)."""
-    return Table(Path(methods_dir) / 'tables' / 'cost_error.tsv').records()
-
-
-def scaling(rows, quantity, n):
-    """Slope of log(error) against log(cpu_s) over one N's production ladder (-1/2 for plain averaging)."""
-    points = [(math.log(r['cpu_s']), math.log(r['error'])) for r in rows
-              if r['quantity'] == quantity and r['N'] == n and r['error'] > 0 and math.isfinite(r['error'])]
-    if len(points) < 2:
-        return float('nan')
-    mx = sum(p[0] for p in points) / len(points)
-    my = sum(p[1] for p in points) / len(points)
-    sxx = sum((p[0] - mx) ** 2 for p in points)
-    return sum((p[0] - mx) * (p[1] - my) for p in points) / sxx if sxx > 0 else float('nan')
-
-
-def correlator_table(all_rows):
-    """Multiple-tau against the exact correlator at equal length: value, error, distance, cost."""
-    out = []
-    for r in all_rows:
-        if r['case'] != 'correlators-multitau':
-            continue
-        exact = next(x for x in all_rows if x['case'] == 'correlators-exact' and x['production'] == r['production']
-                     and x['quantity'] == r['quantity'])
-        out.append([r['quantity'].replace('_', ' '), number(r['production']), with_error(r['value'], r['error']),
-                    with_error(exact['value'], exact['error']),
-                    number(r['distance'] / math.hypot(r['error'], exact['error']), 2) if r['error'] > 0 else '--',
-                    number(exact['cpu_s'] / r['cpu_s'], 2)])
-    return markdown_table(['quantity', 'production', 'multiple-tau', 'exact', 'difference / error',
-                           'exact costs (x)'], out)
-
-
-def section_cost_error(self):
-    all_rows = cost_error_rows(self.dir)
-    rows = [r for r in all_rows if not r['case'].startswith('correlators')]
-    correlator_n = next((int(r['N']) for r in all_rows if r['case'].startswith('correlators')), '--')
-    sizes = sorted({int(r['N']) for r in rows})
-    longest = max(r['production'] for r in rows)
-    table_rows = []
-    for q in dict.fromkeys(r['quantity'] for r in rows):
-        line = [q.replace('_', ' ')]
-        for n in sizes:
-            pick = [r for r in rows if r['quantity'] == q and r['N'] == n and r['production'] == longest]
-            if not pick:
-                line.append('--')
-                continue
-            r = pick[0]
-            shown = with_error(r['value'], r['error']) if math.isfinite(r['error']) else number(r['value'])
-            line.append(shown + (f" (dist. {number(r['distance'], 2)})" if math.isfinite(r['distance']) else ''))
-        line.append(number(scaling(rows, q, self.study_n), 2))
-        table_rows.append(line)
-    table = markdown_table(['quantity'] + [f'N = {n}' for n in sizes] + [f'error $\\propto$ cost$^{{x}}$, N = {self.study_n}'],
-                           table_rows)
-    return (f'![Statistical error (filled) and distance to the reference (open) of each quantity against the CPU '
-            f'seconds of its run, over production lengths up to {number(longest)} collisions per particle and '
-            f'N = {", ".join(str(n) for n in sizes)}. References: Carnahan–Starling for $Z$, otherwise the largest, '
-            f'longest run. What to see: errors fall as cost$^{{-1/2}}$ where averaging is all that matters; a distance '
-            f'that stays above the error marks a bias (finite size, or too short an equilibration).]'
-            f'({self.figure("cost_error")})\n\n'
-            f'Values at the longest production, by system size (distance to the reference in brackets), and the '
-            f'fitted scaling exponent of the error with cost at N = {self.study_n}:\n\n' + table +
-            f'\n\nThe two correlators at equal length (N = {correlator_n}; the exact one keeps every origin up to '
-            'its last lag, the multiple-tau one block-averages its upper levels):\n\n' + correlator_table(all_rows) +
-            f'\n\nThis report\'s runs (N = {self.study_n}, {number(self.study_production)} collisions per particle) '
-            f'cost about {number(self.study_production / longest, 2)} times the longest run of the same N here, so '
-            f'their statistical errors are about {number(math.sqrt(longest / self.study_production), 2)} of those in '
-            f'the N = {self.study_n} column.')
-
-
-def section_model(self):
-    """For each figure: the model and sizes used, and the evidence that more would not change it."""
-    rows = [r for r in cost_error_rows(self.dir) if not r['case'].startswith('correlators')]
-    longest = max(r['production'] for r in rows)
-
-    def finite_size(case_quantity):
-        pick = [r for r in rows if r['quantity'] == case_quantity and r['N'] == self.study_n and r['production'] == longest]
-        if not pick or not math.isfinite(pick[0]['distance']):
-            return 'not measured'
-        r = pick[0]
-        sigma = r['distance'] / r['error'] if r['error'] > 0 else float('nan')
-        largest = max(int(x['N']) for x in rows)
-        return (f"{case_quantity}: N = {self.study_n} differs from N = {largest} by {number(r['distance'], 2)}, "
-                f"{number(100 * r['distance'] / abs(r['value']), 2)} % of the value ({number(sigma, 2)} errors)")
-
-    steady = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
-    tc_needed = any(row['verdict'] != 'steady' for row in steady if row['tc_time'] == 0)
-    crystals = [r for r, s in sorted(self.summary.items()) if s['crystallised'] == 1 and not r.startswith('ladder')]
-    sheared_q = next((r['quantity'] for r in rows if r['case'] == 'sheared' and r['quantity'].startswith('psi')), None)
-    elastic_q = next((r['quantity'] for r in rows if r['case'] == 'elastic' and r['quantity'].startswith('psi')), None)
-    table = [
-        ['3a (elastic $\\psi$)', f'smooth elastic spheres, N = {self.study_n}, FCC start',
-         finite_size(elastic_q) + '; the tail past the sound crossing time of the box is cut off at any N this size'],
-        ['3b, components (sheared $\\psi$)', f'smooth spheres, e = 0.9, Lees–Edwards, N = {self.study_n}, no TC',
-         finite_size(sheared_q) + '; ' + ('TC needed at the paper\'s state points' if tc_needed else
-                                          'the stability map finds the paper\'s state points steady without TC')],
-        ['4 (MSD)', 'as 3b', f'the MSD tables reach $\\dot\\gamma t$ = {number(self.msd_reach, 2)}, the crossover to '
-                             'diffusion is near 1 (claims table: slopes past it)'],
-        ['3a dense runs (start)', 'FCC as the paper; compressed start beside it',
-         'crystalline at the end: ' + (', '.join(crystals) if crystals else 'none') +
-         '; a bigger or longer run does not make the dense elastic state a fluid'],
-        ['all', 'no rotation, gravity or interstitial fluid',
-         'the paper\'s simulations use none of them; the experiment\'s panels that would need them are not reproduced'],
-    ]
-    return markdown_table(['figure', 'model and size used', 'what a bigger or longer model changes (measured)'], table)
-
-
-Methods.section_cost_error = section_cost_error
-Methods.section_model = section_model
 
 
 def fill(template, study):

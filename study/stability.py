@@ -19,7 +19,7 @@ import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from report import Table  # noqa: E402  (the one reader of edstat tables in study/)
+from tables import Table  # noqa: E402
 
 VERDICTS = ['steady', 'clustered', 'ordered', 'collapse', 'overlap', 'failed']
 CLUSTERED = 3.0     # density contrast / random contrast beyond which a run is called clustered

@@ -1,0 +1,70 @@
+#!/usr/bin/python3
+"""Reading edstat tables and printing numbers for the report: the one reader of tables in study/."""
+import math
+import re
+from pathlib import Path
+
+
+class Table:
+    """An edstat table: '#' notes, a '# columns:' line, then tab-separated rows."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.notes, self.rows = [], []
+        for line in self.path.read_text().splitlines():
+            if line.startswith('# columns:'):
+                # names with optional [unit]; a unit may hold spaces, as in Pxx[m/(d tau^2)]
+                self.names = re.findall(r'([^\s\[]+)(?:\[[^\]]*\])?', line[len('# columns:'):])
+            elif line.startswith('#'):
+                self.notes.append(line[2:])
+            elif line.strip():
+                self.rows.append([self.parse(v) for v in line.split('\t')])
+
+    @staticmethod
+    def parse(text):
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+    def column(self, name):
+        k = self.names.index(name)
+        return [row[k] for row in self.rows]
+
+    def first(self, name):
+        return self.rows[0][self.names.index(name)]
+
+    def records(self):
+        return [dict(zip(self.names, row)) for row in self.rows]
+
+
+def number(x, digits=3):
+    """A number as the report prints it: significant digits, TeX-safe."""
+    if isinstance(x, str):
+        return x
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return '--'
+    if float(x).is_integer() and abs(x) < 1e7:
+        return str(int(x))
+    if x != 0 and (abs(x) >= 1e5 or abs(x) < 1e-3):
+        mantissa, exponent = f'{x:.{digits - 1}e}'.split('e')
+        return f'${mantissa}\\times 10^{{{int(exponent)}}}$'
+    return f'{x:.{digits}g}'
+
+
+def with_error(value, error):
+    """value +- error, the value rounded to the error's second significant digit."""
+    if error is None or not math.isfinite(error) or error <= 0:
+        return number(value)
+    decimals = max(0, 1 - int(math.floor(math.log10(error))))
+    return f'${value:.{decimals}f} \\pm {error:.{decimals}f}$'
+
+
+def markdown_table(header, rows):
+    lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
+    lines += ['| ' + ' | '.join(str(c) for c in row) + ' |' for row in rows]
+    return '\n'.join(lines)
+
+
+def phi_text(run):
+    return f"{run['phi']:.2f}"
