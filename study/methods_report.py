@@ -44,7 +44,17 @@ def correlator_table(all_rows):
 class Methods:
     """The methods preset's results, shown in the paper's report (sections 'starts' and 'stability')."""
 
-    def __init__(self, directory):
+    @staticmethod
+    def built(directory):
+        """Whether the methods preset's results are all there (its last tables)."""
+        return bool(directory) and all((Path(directory) / 'tables' / t).exists() for t in ('stability.tsv', 'cost_error.tsv'))
+
+    def __init__(self, directory, study):
+        """`study`: the report's own preset, whose protocol the sections compare the methods runs with."""
+        first = study.configs[study.runs[0]]
+        self.study_n = first['system']['particles']
+        self.study_production = first['run']['production']
+        self.msd_reach = min((max(study.msd[r].column('shear_strain')) for r in study.sheared), default=float('nan'))
         self.dir = Path(directory)
         tables = self.dir / 'tables'
         self.summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}

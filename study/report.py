@@ -249,16 +249,9 @@ class Study:
 def fill(template, study):
     values = study.values()
     tables = {name[len('table_'):]: getattr(study, name) for name in dir(study) if name.startswith('table_')}
-    methods = Methods(study.methods) if study.methods and (study.methods / 'tables' / 'stability.tsv').exists() else None
+    methods = Methods(study.methods, study) if Methods.built(study.methods) else None
     not_built = ('*Not built: this report was made without the `methods` preset (`make all` builds it for the '
                  'paper preset; `make all PRESET=methods` alone).*')
-    if methods and not (methods.dir / 'tables' / 'cost_error.tsv').exists():
-        methods = None
-    if methods:  # the report's own protocol, for the comparison with the methods runs
-        first = study.configs[study.runs[0]]
-        methods.study_n = first['system']['particles']
-        methods.study_production = first['run']['production']
-        methods.msd_reach = min((max(study.msd[r].column('shear_strain')) for r in study.sheared), default=float('nan'))
     for name in ('starts', 'stability', 'cost_error', 'model'):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
 
