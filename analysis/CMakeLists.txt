@@ -4,4 +4,4 @@ target_include_directories(analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(analysis PUBLIC common PkgConfig::TOMLPP PkgConfig::GSL)
 
 add_executable(edstat main.cpp)
-target_link_libraries(edstat PRIVATE analysis CLI11::CLI11)
+target_link_libraries(edstat PRIVATE analysis tools_version CLI11::CLI11)

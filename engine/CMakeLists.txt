@@ -1,9 +1,10 @@
 # The engine's version (git describe of the last commit of its code), refreshed at every build.
 set(VERSION_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/engine_version.cpp)
 add_custom_target(engine_version_source
-  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${VERSION_SOURCE} -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${VERSION_SOURCE} "-DPATHS=engine|common|CMakeLists.txt"
+          -DHEADER=version.hpp -DFUNCTION=edmd::engine_version -P ${CMAKE_SOURCE_DIR}/common/version.cmake
   BYPRODUCTS ${VERSION_SOURCE}
-  COMMENT "engine version")
+  COMMENT "engine version" VERBATIM)
 
 add_library(engine STATIC
   calendar.cpp checkpoint.cpp compressed_start.cpp config.cpp correlator.cpp initial_state.cpp oracle.cpp run.cpp run_file.cpp simulation.cpp ${VERSION_SOURCE})

@@ -90,7 +90,7 @@ int run_command(const std::string& config_path, const std::string& output_path, 
 int main(int argc, char** argv) {
     CLI::App app{"edsim: event-driven simulation of smooth inelastic hard spheres under Lees-Edwards shear"};
     app.require_subcommand(1);
-    app.set_version_flag("--version", edmd::engine_version());
+    app.set_version_flag("--version", "edsim " + edmd::engine_version());
     std::string config_path, output_path;
     CLI::App* run = app.add_subcommand("run", "run one simulation from a TOML config");
     run->add_option("config", config_path, "the run config (TOML)")->required();

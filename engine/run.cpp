@@ -8,7 +8,7 @@
 
 #include "checkpoint.hpp"
 #include "initial_state.hpp"
-#include "run_file.hpp"
+#include "version.hpp"
 #include "sha256.hpp"
 
 namespace edmd {

@@ -5,11 +5,9 @@
 #include <string>
 
 #include "run.hpp"
+#include "version.hpp"
 
 namespace edmd {
-
-// The engine's version (git describe at build time).
-std::string engine_version();
 
 // Writes `path` atomically: everything goes to a temporary file beside it, renamed at the end, so an
 // interrupted write never leaves a half file under the final name.
