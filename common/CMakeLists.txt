@@ -1,7 +1,8 @@
 # Small pieces the engine and the analysis share, knowing nothing of either.
 add_library(common STATIC h5file.cpp output_file.cpp sha256.cpp)
 target_include_directories(common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(common PUBLIC PkgConfig::HDF5)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(common PUBLIC PkgConfig::HDF5 OpenSSL::Crypto)
 
 # The tools' version (edstat, edpreset): the whole source tree, refreshed at every build. A library
 # of its own, so that a commit outside the engine never relinks edsim (which would rerun every run).

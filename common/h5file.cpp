@@ -89,6 +89,24 @@ Handle create_file(const std::string& path) {
     return Handle(check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "create file " + path), H5Fclose);
 }
 
+Handle create_memory_file(const std::string& name) {
+    const Handle fcpl = untimed(H5P_FILE_CREATE);
+    const Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"), H5Pclose);
+    check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "pin the HDF5 format version");
+    check_status(H5Pset_fapl_core(fapl, std::size_t{1} << 20, 0), "keep the file in memory");
+    return Handle(check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "create file " + name + " in memory"),
+                  H5Fclose);
+}
+
+std::string file_image(hid_t file) {
+    check_status(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush the file in memory");
+    const ssize_t size = H5Fget_file_image(file, nullptr, 0);
+    if (size < 0) throw Error("HDF5: cannot measure the file image");
+    std::string image(static_cast<std::size_t>(size), '\0');
+    if (H5Fget_file_image(file, image.data(), image.size()) != size) throw Error("HDF5: cannot copy the file image");
+    return image;
+}
+
 Handle open_file(const std::string& path) {
     if (H5Fis_hdf5(path.c_str()) <= 0) throw Error(path + " is not an HDF5 file");
     return Handle(check(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open file " + path), H5Fclose);

@@ -36,6 +36,12 @@ private:
 };
 
 Handle create_file(const std::string& path);
+// A file built in memory only (HDF5's core driver without a backing store): nothing touches the
+// disk until file_image() hands its bytes to a checked writer, so a full disk can never leave a
+// half-written HDF5 file, nor HDF5 an unclosable one. `name` appears only in HDF5's messages.
+Handle create_memory_file(const std::string& name);
+// The complete bytes of an open file (flushed first).
+std::string file_image(hid_t file);
 Handle open_file(const std::string& path);  // read-only
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);

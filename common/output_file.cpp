@@ -148,20 +148,27 @@ void commit_partial(const std::string& partial, const std::string& path) {
 }
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {
+    write_file_atomically(path, std::vector<std::string_view>{bytes});
+}
+
+void write_file_atomically(const std::string& path, const std::vector<std::string_view>& pieces) {
     if (path == "-") {
-        if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
-            throw WriteFailed("standard output: " + describe_write_error(errno));
+        for (const std::string_view piece : pieces)
+            if (std::fwrite(piece.data(), 1, piece.size(), stdout) != piece.size())
+                throw WriteFailed("standard output: " + describe_write_error(errno));
+        if (std::fflush(stdout) != 0) throw WriteFailed("standard output: " + describe_write_error(errno));
         return;
     }
     const std::string partial = partial_path(path);
     const int fd = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) throw WriteFailed(path + ": cannot create " + partial + ": " + describe_write_error(errno));
-    const int error = write_all(fd, bytes);
-    if (error != 0 || ::close(fd) != 0) {
-        const int reason = error != 0 ? error : errno;
-        if (error != 0) ::close(fd);
+    int error = 0;
+    for (const std::string_view piece : pieces)
+        if (error == 0) error = write_all(fd, piece);
+    if (::close(fd) != 0 && error == 0) error = errno;
+    if (error != 0) {
         ::unlink(partial.c_str());
-        throw WriteFailed(path + ": cannot write: " + describe_write_error(reason));
+        throw WriteFailed(path + ": cannot write: " + describe_write_error(error));
     }
     commit_partial(partial, path);
 }

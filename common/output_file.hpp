@@ -70,6 +70,8 @@ void commit_partial(const std::string& partial, const std::string& path);
 // writes to standard output instead (checked as well). Throws WriteFailed, leaving nothing
 // under either name.
 void write_file_atomically(const std::string& path, std::string_view bytes);
+// The same for a file made of several pieces, written in order without joining them in memory.
+void write_file_atomically(const std::string& path, const std::vector<std::string_view>& pieces);
 
 // "the disk is full" for ENOSPC and the like, else strerror: the reason a write failed.
 std::string describe_write_error(int error_number);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -45,7 +46,7 @@ private:
 // Reads back what a StateWriter wrote, in the same order; throws CheckpointError on a short read.
 class StateReader {
 public:
-    explicit StateReader(const std::string& bytes) : bytes_(bytes) {}
+    explicit StateReader(std::string_view bytes) : bytes_(bytes) {}
     template <typename T>
     void get(T& value) {
         static_assert(std::is_trivially_copyable_v<T>);
@@ -77,11 +78,12 @@ private:
     void need(std::size_t n) const {
         if (bytes_.size() - at_ < n) throw CheckpointError("checkpoint: the state ends early");
     }
-    const std::string& bytes_;
+    std::string_view bytes_;
     std::size_t at_ = 0;
 };
 
-// Writes atomically (temporary file, then rename). `engine` names the edsim that wrote it: only the
+// Writes atomically (temporary file, checked writes, fsync, rename; common::WriteFailed when the
+// disk is full, leaving the previous checkpoint in place). `engine` names the edsim that wrote it: only the
 // same engine can resume a run and give the bytes of an uninterrupted one.
 void write_checkpoint(const std::string& path, const std::string& config_sha256, const std::string& engine,
                       const std::string& payload);

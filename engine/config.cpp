@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <numbers>
@@ -38,17 +39,17 @@ const std::vector<KeySpec>& specs() {
         {"system", "particles", "1", "number of spheres N; the FCC start needs N = 4k^3",
          &RunConfig::particles, 32, 1e8, false, false, {}},
         {"system", "packing_fraction", "1", "packing fraction phi = N pi d^3 / (6 V)",
-         &RunConfig::packing_fraction, 0, 0.7, true, false, {}},
+         &RunConfig::packing_fraction, 1e-3, 0.7, false, false, {}},
         {"system", "start", "-", "initial positions: fcc = face-centred cubic lattice; compressed = random at phi <= 0.25, grown to phi (Lubachevsky-Stillinger)",
          &RunConfig::start, 0, 0, false, false, {"fcc", "compressed"}},
         {"system", "growth_rate", "d/tau", "compressed start: rate at which the diameters grow; slower gives a more relaxed packing",
          &RunConfig::growth_rate, 0, 1, true, false, {}},
         {"system", "temperature", "m d^2/tau^2", "initial temperature T0 (velocities rescaled to it exactly)",
-         &RunConfig::temperature, 0, inf, true, true, {}},
+         &RunConfig::temperature, 1e-6, 1e6, false, false, {}},
         {"dynamics", "restitution", "1", "normal coefficient of restitution e; 1 = elastic",
          &RunConfig::restitution, 0, 1, true, false, {}},
         {"dynamics", "shear_rate", "1/tau", "Lees-Edwards shear rate; 0 = plain periodic box",
-         &RunConfig::shear_rate, 0, inf, false, true, {}},
+         &RunConfig::shear_rate, 0, 1e3, false, false, {}},
         {"dynamics", "tc_time", "tau", "TC model (Luding & McNamara): e = 1 within tc_time of a sphere's previous collision; 0 = off",
          &RunConfig::tc_time, 0, inf, false, true, {}},
         {"run", "seed", "1", "seed of the GSL mt19937 generator for the initial velocities",
@@ -67,11 +68,11 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::neighbour_shell, 0, 0.9, false, false, {}},
         {"run", "checkpoint_interval", "collisions/particle", "collisions per particle between checkpoints (RUN.h5.checkpoint); 0 = none",
          &RunConfig::checkpoint_interval, 0, 1e9, false, false, {}},
-        {"sample", "interval", "tau", "time between samples for the velocity autocorrelation and the MSD",
+        {"sample", "interval", "tau", "time between samples for the velocity autocorrelation and the MSD; at least 1/1000 of the Enskog mean free time at the initial temperature",
          &RunConfig::interval, 0, inf, true, true, {}},
-        {"sample", "thermo_interval", "tau", "time between thermo records (T, energy, pressure tensor, work, dissipation)",
+        {"sample", "thermo_interval", "tau", "time between thermo records (T, energy, pressure tensor, work, dissipation); at most 10^7 records in the production phase (estimated at the initial temperature)",
          &RunConfig::thermo_interval, 0, inf, true, true, {}},
-        {"sample", "snapshot_interval", "tau", "time between stored snapshots of positions and velocities",
+        {"sample", "snapshot_interval", "tau", "time between stored snapshots of positions and velocities; at most 4 GiB of snapshots in the production phase (estimated at the initial temperature)",
          &RunConfig::snapshot_interval, 0, inf, true, true, {}},
         {"sample", "correlator", "-", "multitau = log-spaced lags at fixed memory; exact = every lag up to exact_lags; off",
          &RunConfig::correlator, 0, 0, false, false, {"multitau", "exact", "off"}},
@@ -197,6 +198,52 @@ std::int64_t RunConfig::production_collisions() const {
     return std::llround(production * static_cast<double>(particles));
 }
 
+namespace {
+
+// Carnahan–Starling contact value g(1) = (1 − φ/2) / (1 − φ)³.
+double contact_value(double phi) { return (1.0 - 0.5 * phi) / std::pow(1.0 - phi, 3); }
+
+// The Enskog mean free time 1/ω, ω = 4 ρ d² g(1) √(π T), at the initial temperature: the time
+// scale against which sampling intervals and run durations are judged before a run starts.
+double enskog_mean_free_time(const RunConfig& config) {
+    return 1.0 / (4.0 * config.number_density() * contact_value(config.packing_fraction) *
+                  std::sqrt(std::numbers::pi * config.temperature));
+}
+
+// Limits on what a run stores and how often it samples, so that a config is refused at once rather
+// than loop for ever (an interval below the clock's resolution) or fill the memory hours later.
+constexpr double finest_interval_per_mean_free_time = 1e-3;
+constexpr double most_thermo_records = 1e7;
+constexpr double most_snapshot_bytes = 4.0 * (1 << 30);
+constexpr double snapshot_bytes_per_sphere = 3 * 8 + 3 * 8 + 3 * 4;  // position, velocity, image
+// The box may hold at most this many cells of the cell list (about 4 GB of cell slots).
+constexpr double most_cells = 1e8;
+
+}  // namespace
+
+void check_sampling(const RunConfig& config, const std::string& source) {
+    const double mean_free_time = enskog_mean_free_time(config);
+    const double finest = finest_interval_per_mean_free_time * mean_free_time;
+    // Production time if the temperature stays at its initial value: collisions per particle × the
+    // mean free time / 2 (each collision ends two free flights).
+    const double duration = config.production * 2.0 * mean_free_time;
+    auto at_least = [&](const char* key, double value, double minimum, const std::string& why) {
+        if (!(value >= minimum))
+            fail(source, std::string("[sample] ") + key + " = " + format_real(value) +
+                             " is below the allowed minimum " + format_real(minimum) + " tau (" + why + ")");
+    };
+    const std::string per_flight = "1/1000 of the Enskog mean free time " + format_real(mean_free_time) +
+                                   " tau at the initial temperature";
+    if (config.correlator != "off") at_least("interval", config.interval, finest, per_flight);
+    at_least("thermo_interval", config.thermo_interval, std::max(finest, duration / most_thermo_records),
+             per_flight + ", and at most 10^7 records over the production's estimated " + format_real(duration) + " tau");
+    const double frame_bytes = snapshot_bytes_per_sphere * static_cast<double>(config.particles);
+    at_least("snapshot_interval", config.snapshot_interval,
+             std::max(finest, duration * frame_bytes / most_snapshot_bytes),
+             per_flight + ", and at most 4 GiB of snapshots over the production's estimated " + format_real(duration) +
+                 " tau");
+}
+
 // Hard spheres melt at φ = 0.545 (Hoover & Ree 1968; the fluid freezes from 0.494).
 constexpr double melting_packing_fraction = 0.545;
 
@@ -206,7 +253,7 @@ double neighbour_shell_for(const RunConfig& config) {
     if (!lists) return 0.0;
     if (config.neighbour_shell > 0.0) return config.neighbour_shell;
     const double phi = config.packing_fraction;
-    const double contact = (1.0 - 0.5 * phi) / std::pow(1.0 - phi, 3);  // Carnahan–Starling g(1)
+    const double contact = contact_value(phi);
     const double mean_free_path = 1.0 / (std::sqrt(2.0) * std::numbers::pi * config.number_density() * contact);
     // Beyond the cache a rebuild (27 cells of centres, every old neighbour's list) misses memory
     // many times, while a scan's extra neighbours are few lines more: in a fluid wider shells pay.
@@ -236,6 +283,13 @@ void validate(const RunConfig& config, const std::string& source) {
                          " at packing_fraction = " + format_real(config.packing_fraction) +
                          " gives a box edge of " + format_real(config.box_length()) +
                          " d; at least 3 d is needed: use more particles");
+    const double L = config.box_length();
+    if (L * L * L > most_cells)
+        fail(source, "[system] packing_fraction = " + format_real(config.packing_fraction) + " with particles = " +
+                         std::to_string(config.particles) + " gives a box of " + format_real(L) +
+                         " d per edge, more than 10^8 cells of the cell list: the allowed minimum packing fraction "
+                         "for this N is " + format_real(static_cast<double>(config.particles) * std::numbers::pi / (6.0 * most_cells)));
+    check_sampling(config, source);
     if (config.neighbours == "lists" && config.shear_rate > 0.0)
         fail(source, "[run] neighbours = \"lists\" needs shear_rate = 0: under shear the images across the boundary "
                      "move, and the engine uses cell lists (neighbours = \"cells\" or \"auto\")");
@@ -290,6 +344,14 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source) 
 }
 
 RunConfig load_config(const std::string& path) {
+    if (path.empty()) throw ConfigError("the config path is empty");
+    if (!std::filesystem::is_regular_file(path))
+        throw ConfigError(path + ": the config is not a regular file (missing, a directory or a device)");
+    // A config is a few hundred bytes; a huge file is not one (and must not be read whole).
+    constexpr std::uintmax_t largest_config = 1 << 20;
+    std::error_code error;
+    if (std::filesystem::file_size(path, error) > largest_config)
+        throw ConfigError(path + ": the config is larger than 1 MiB, which no config is");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ConfigError(path + ": cannot open the config file");
     std::ostringstream text;

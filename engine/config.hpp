@@ -77,6 +77,11 @@ double neighbour_shell_for(const RunConfig& config);
 // Checks the cross-key rules (N = 4k³, box large enough for the cell list, ...); throws ConfigError.
 void validate(const RunConfig& config, const std::string& source);
 
+// The sampling rules: intervals of at least 1/1000 of the Enskog mean free time at the initial
+// temperature, at most 10^7 thermo records and 4 GiB of snapshots over the production phase as
+// estimated at that temperature (a run that outgrows them anyway stops with an error).
+void check_sampling(const RunConfig& config, const std::string& source);
+
 const std::vector<KeyDoc>& config_keys();
 
 }  // namespace edmd

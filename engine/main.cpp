@@ -1,7 +1,10 @@
-// edsim: the command-line face of the engine. Errors in what the user gave (config, paths) exit
-// with status 2 and one message; failures of the dynamics (overlap, collapse) exit with status 3.
+// edsim: the command-line face of the engine. Exit statuses (README, "Exit statuses"): 2 for what
+// the user gave (config, paths), 3 when the dynamics fail (overlap, collapse), 4 when the output
+// cannot be written (disk full), 5 when another live process writes the same output, 130 when
+// stopped by a signal after saving a checkpoint.
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -10,34 +13,38 @@
 #include <iostream>
 
 #include "config.hpp"
+#include "output_file.hpp"
+#include "progress.hpp"
 #include "run.hpp"
 #include "run_file.hpp"
 
 namespace {
 
-constexpr int exit_bad_input = 2;
-constexpr int exit_run_failed = 3;
-constexpr int exit_interrupted = 130;
+namespace status = common::exit_status;
 
 // Set by SIGINT and SIGTERM; the run saves a checkpoint at its next check and stops.
 volatile int stop_requested = 0;
 extern "C" void request_stop(int) { stop_requested = 1; }
 
-// The output must be creatable before hours of simulation are spent on it.
-void check_output_path(const std::string& path) {
-    namespace fs = std::filesystem;
-    const fs::path out(path);
-    const fs::path dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir))
-        throw edmd::ConfigError(path + ": the output directory " + dir.string() + " does not exist");
-    if (fs::is_directory(out)) throw edmd::ConfigError(path + ": the output path is a directory");
-    if (access(dir.c_str(), W_OK) != 0)
-        throw edmd::ConfigError(path + ": the output directory " + dir.string() + " is not writable");
-    // Create and remove the temporary file the run will write, so a path that cannot be written
-    // (a read-only or virtual file system, even for root) is refused now, not after the run.
-    const std::string probe = path + ".partial";
+// The files a run writes beside its output: none of them may be the config.
+void check_config_is_not_written(const std::string& config_path, const std::string& output_path) {
+    struct stat config {};
+    if (::stat(config_path.c_str(), &config) != 0) return;
+    for (const std::string suffix : {"", ".partial", ".checkpoint", ".checkpoint.partial", ".lock"}) {
+        struct stat other {};
+        const std::string path = output_path + suffix;
+        if (::stat(path.c_str(), &other) == 0 && other.st_dev == config.st_dev && other.st_ino == config.st_ino)
+            throw common::BadPath(path + ": the run would write over its own config " + config_path);
+    }
+}
+
+// The output must be creatable before hours of simulation are spent on it. Called with the lock
+// held, so a temporary file found here was left by a writer that died: it is replaced.
+void probe_output(const std::string& path) {
+    const std::string probe = common::partial_path(path);
+    std::remove(probe.c_str());
     std::FILE* file = std::fopen(probe.c_str(), "wx");
-    if (file == nullptr) throw edmd::ConfigError(path + ": cannot create files there (" + probe + ")");
+    if (file == nullptr) throw common::BadPath(path + ": cannot create files there (" + probe + ")");
     std::fclose(file);
     std::remove(probe.c_str());
 }
@@ -49,27 +56,7 @@ void print_keys() {
                   << k.allowed << " | " << k.meaning << " |\n";
 }
 
-int run_command(const std::string& config_path, const std::string& output_path, bool resume) {
-    const edmd::RunConfig config = edmd::load_config(config_path);
-    check_output_path(output_path);
-    const edmd::CheckpointPolicy checkpoints{output_path + ".checkpoint", resume, &stop_requested};
-    if (!resume && std::filesystem::exists(checkpoints.path))
-        throw edmd::ConfigError(checkpoints.path + ": an unfinished run left this checkpoint; continue it with "
-                                "--resume, or delete it to start afresh");
-    std::signal(SIGINT, request_stop);
-    std::signal(SIGTERM, request_stop);
-    const bool terminal = isatty(STDERR_FILENO) != 0;
-    auto progress = [&](std::int64_t done, std::int64_t total, double seconds) {
-        if (!terminal || seconds <= 0) return;
-        const double rate = static_cast<double>(done) / seconds;
-        const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
-        std::fprintf(stderr, "\redsim: %lld / %lld collisions, %.3g /s, ETA %.0f s   ",
-                     static_cast<long long>(done), static_cast<long long>(total), rate, eta);
-    };
-    const edmd::RunResult run = edmd::execute_run(config, progress, checkpoints);
-    if (terminal) std::fprintf(stderr, "\n");
-    edmd::write_run_file(output_path, run);
-    std::filesystem::remove(checkpoints.path);  // the run is complete: nothing left to resume
+void print_summary(const std::string& output_path, const edmd::RunConfig& config, const edmd::RunResult& run) {
     const auto averages = edmd::production_averages(run);
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
@@ -82,49 +69,116 @@ int run_command(const std::string& config_path, const std::string& output_path, 
                  run.production_wall_seconds > 0 ? static_cast<double>(run.production_collisions) / run.production_wall_seconds : 0.0,
                  averages.temperature, static_cast<long long>(run.counters.overlaps), run.counters.max_overlap,
                  usage.ru_maxrss);
-    return 0;
+}
+
+struct RunRequest {
+    std::string config_path, output_path;
+    bool resume = false, quiet = false;
+};
+
+int run_command(const RunRequest& request) {
+    const std::string& output_path = request.output_path;
+    common::check_input_file(request.config_path, "config");
+    const edmd::RunConfig config = edmd::load_config(request.config_path);
+    common::check_output_path(output_path, {request.config_path});
+    check_config_is_not_written(request.config_path, output_path);
+    const common::OutputLock lock(output_path);
+    probe_output(output_path);
+    const edmd::CheckpointPolicy checkpoints{output_path + ".checkpoint", request.resume, &stop_requested};
+    if (!request.resume && std::filesystem::exists(checkpoints.path))
+        throw edmd::ConfigError(checkpoints.path + ": an unfinished run left this checkpoint; continue it with: edsim run " +
+                                request.config_path + " -o " + output_path + " --resume; or delete " +
+                                checkpoints.path + " to start afresh");
+    std::signal(SIGINT, request_stop);
+    std::signal(SIGTERM, request_stop);
+    edmd::ProgressReporter reporter(output_path, config.equilibration_collisions(),
+                                    config.equilibration_collisions() + config.production_collisions(),
+                                    isatty(STDERR_FILENO) != 0);
+    edmd::ProgressFn progress;
+    if (!request.quiet)
+        progress = [&](std::int64_t done, std::int64_t, double seconds) { reporter.update(done, seconds); };
+    edmd::RunResult run;
+    try {
+        run = edmd::execute_run(config, progress, checkpoints);
+    } catch (const edmd::SimulationError&) {
+        reporter.finish();
+        // A failed run is a result, not an unfinished one: its checkpoint would only lead the
+        // next attempt to the same failure, so it goes.
+        std::filesystem::remove(checkpoints.path);
+        throw;
+    }
+    reporter.finish();
+    edmd::write_run_file(output_path, run);
+    std::filesystem::remove(checkpoints.path);  // the run is complete: nothing left to resume
+    print_summary(output_path, config, run);
+    return status::ok;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Past a file-size limit (ulimit -f) a write should fail with EFBIG, which is reported, rather
+    // than kill the process with SIGXFSZ in the middle of a file.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"edsim: event-driven simulation of smooth inelastic hard spheres under Lees-Edwards shear"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "edsim " + edmd::engine_version());
-    std::string config_path, output_path;
+    RunRequest request;
     CLI::App* run = app.add_subcommand("run", "run one simulation from a TOML config");
-    run->add_option("config", config_path, "the run config (TOML)")->required();
-    run->add_option("-o,--output", output_path, "the run file to write (HDF5)")->required();
-    bool resume = false;
-    run->add_flag("--resume", resume, "continue from the checkpoint OUTPUT.checkpoint of an interrupted run");
+    run->add_option("config", request.config_path, "the run config (TOML)")->required();
+    run->add_option("-o,--output", request.output_path, "the run file to write (HDF5)")->required();
+    run->add_flag("--resume", request.resume, "continue from the checkpoint OUTPUT.checkpoint of an interrupted run");
+    run->add_flag("-q,--quiet", request.quiet, "no progress lines (the summary at the end and errors remain)");
     app.add_subcommand("keys", "print the config keys with units, defaults and allowed ranges");
+    std::string checked_path;
+    CLI::App* check = app.add_subcommand("check", "validate a config without running it (exit 0 if it would run)");
+    check->add_option("config", checked_path, "the run config (TOML)")->required();
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);
-        return code == 0 ? 0 : exit_bad_input;
+        return code == 0 ? status::ok : status::bad_input;
     }
     try {
         if (app.got_subcommand("keys")) {
             print_keys();
-            return 0;
+            return status::ok;
         }
-        return run_command(config_path, output_path, resume);
+        if (app.got_subcommand("check")) {
+            common::check_input_file(checked_path, "config");
+            edmd::load_config(checked_path);
+            std::printf("%s: a valid config\n", checked_path.c_str());
+            return status::ok;
+        }
+        return run_command(request);
     } catch (const edmd::ConfigError& e) {
         std::fprintf(stderr, "edsim: error: %s\n", e.what());
-        return exit_bad_input;
+        return status::bad_input;
+    } catch (const common::BadPath& e) {
+        std::fprintf(stderr, "edsim: error: %s\n", e.what());
+        return status::bad_input;
     } catch (const edmd::CheckpointError& e) {
         std::fprintf(stderr, "edsim: error: %s\n", e.what());
-        return exit_bad_input;
+        return status::bad_input;
+    } catch (const common::OutputBusy& e) {
+        std::fprintf(stderr, "edsim: error: %s\n", e.what());
+        return status::busy;
+    } catch (const common::WriteFailed& e) {
+        std::fprintf(stderr, "\nedsim: error: the output could not be written: %s; nothing is left under its name%s\n",
+                     e.what(),
+                     std::filesystem::exists(request.output_path + ".checkpoint")
+                         ? ", and the last checkpoint is kept: free some space and resume with --resume"
+                         : "");
+        return status::write_failed;
     } catch (const edmd::Interrupted& e) {
         std::fprintf(stderr, "\nedsim: %s; continue with: edsim run %s -o %s --resume\n", e.what(),
-                     config_path.c_str(), output_path.c_str());
-        return exit_interrupted;
+                     request.config_path.c_str(), request.output_path.c_str());
+        return status::interrupted;
     } catch (const edmd::SimulationError& e) {
         std::fprintf(stderr, "\nedsim: the run failed: %s\n", e.what());
-        return exit_run_failed;
+        return status::run_failed;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "\nedsim: error: %s\n", e.what());
-        return 1;
+        std::fprintf(stderr, "\nedsim: internal error: %s\n", e.what());
+        return status::internal_error;
     }
 }

@@ -186,10 +186,22 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         if (multitau) multitau->add(velocity, displacement, block);
         ++run.samples;
     };
+    // The config's checks estimate the stored records at the initial temperature; a run that cools
+    // (or heats) far from it can still outgrow them, and stops with an error before the memory does.
+    constexpr std::size_t most_thermo_records = 20000000;
+    const std::size_t most_frames = std::max<std::size_t>(1, (std::size_t{8} << 30) / (60 * static_cast<std::size_t>(n)));
     auto record_thermo = [&](double t) {
+        if (run.thermo.size() >= most_thermo_records)
+            throw SimulationError("the run has stored 2x10^7 thermo records (the temperature has moved far from its "
+                                  "initial value, which set the estimate): raise [sample] thermo_interval");
         run.thermo.push_back({t, sim.counters().collisions, sim.kinetic_energy_at(t), sim.averages_at(t)});
     };
-    auto record_frame = [&](double t) { run.frames.push_back(take_snapshot(sim, t)); };
+    auto record_frame = [&](double t) {
+        if (run.frames.size() >= most_frames)
+            throw SimulationError("the run has stored 8 GiB of snapshots (the temperature has moved far from its "
+                                  "initial value, which set the estimate): raise [sample] snapshot_interval");
+        run.frames.push_back(take_snapshot(sim, t));
+    };
     struct Observation {
         bool active;
         double interval;

@@ -1,9 +1,9 @@
 #include "run_file.hpp"
 
-#include <cstdio>
-#include <filesystem>
+#include <cmath>
 
 #include "h5file.hpp"
+#include "output_file.hpp"
 #include "sha256.hpp"
 
 namespace edmd {
@@ -54,8 +54,13 @@ void write_particles(hid_t file, const RunResult& run) {
         const auto p = flatten(s.positions), v = flatten(s.velocities);
         positions.insert(positions.end(), p.begin(), p.end());
         velocities.insert(velocities.end(), v.begin(), v.end());
-        for (const auto& im : s.images) images.insert(images.end(), im.begin(), im.end());
-        edges.insert(edges.end(), {L, 0, 0, s.unwrapped_offset, L, 0, 0, 0, L});
+        // The tilt is the offset reduced into (-L/2, L/2], as readers of triclinic boxes expect;
+        // the x image absorbs the whole box lengths taken off, so that position + image * edges
+        // is still the continuous trajectory (to the round-off of the unwrapped offset).
+        const double tilt = s.offset > 0.5 * L ? s.offset - L : s.offset;
+        const auto whole_boxes = static_cast<std::int32_t>(std::llround((s.unwrapped_offset - tilt) / L));
+        for (const auto& im : s.images) images.insert(images.end(), {im[0] + whole_boxes * im[1], im[1], im[2]});
+        edges.insert(edges.end(), {L, 0, 0, tilt, L, 0, 0, 0, L});
         offsets.push_back(s.offset);
     }
     const h5::Handle particles = h5::create_group(file, "particles");
@@ -78,12 +83,12 @@ void write_particles(hid_t file, const RunResult& run) {
     const h5::Handle box = h5::create_group(all, "box");
     h5::set_attribute(box, "dimension", std::vector<std::int32_t>{3});
     h5::set_attribute(box, "boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
-    // Edges as rows (L,0,0), (γ̇Lt,L,0), (0,0,L): generic readers then see the sheared images.
+    // Edges as rows (L,0,0), (tilt,L,0), (0,0,L): generic readers then see the sheared images.
     write_element(box, "edges", edges, {frames, 3, 3}, "d");
 
     const h5::Handle lees_edwards = h5::create_group(all, "lees_edwards");
     write_element(lees_edwards, "offset", offsets, {frames}, "d");
-    h5::set_attribute(lees_edwards, "description", "offset of the images at y + L, modulo L (box edges hold it unmodded)");
+    h5::set_attribute(lees_edwards, "description", "offset of the images at y + L, modulo L, in [0, L); the box tilt is this offset reduced into (-L/2, L/2]");
     h5::set_attribute(lees_edwards, "direction", std::vector<std::int32_t>{0});
     h5::set_attribute(lees_edwards, "normal", std::vector<std::int32_t>{1});
     h5::set_attribute(lees_edwards, "shear_rate", run.config.shear_rate);
@@ -245,29 +250,25 @@ void write_observables(hid_t file, const RunResult& run) {
 }  // namespace
 
 void write_run_file(const std::string& path, const RunResult& run) {
-    const std::string partial = path + ".partial";
-    try {
-        {
-            const h5::Handle file = h5::create_file(partial);
-            const h5::Handle h5md = h5::create_group(file, "h5md");
-            h5::set_attribute(h5md, "version", std::vector<std::int32_t>{1, 0});
-            const h5::Handle author = h5::create_group(h5md, "author");
-            h5::set_attribute(author, "name", "edsim user");
-            const h5::Handle creator = h5::create_group(h5md, "creator");
-            h5::set_attribute(creator, "name", "edsim");
-            h5::set_attribute(creator, "version", engine_version());
-            const h5::Handle modules = h5::create_group(h5md, "modules");
-            const h5::Handle lees_edwards = h5::create_group(modules, "lees_edwards");
-            h5::set_attribute(lees_edwards, "version", std::vector<std::int32_t>{0, 1});
-            write_particles(file, run);
-            write_parameters(file, run);
-            write_observables(file, run);
-        }
-        std::filesystem::rename(partial, path);
-    } catch (...) {
-        std::remove(partial.c_str());
-        throw;
+    std::string image;
+    {
+        const h5::Handle file = h5::create_memory_file(path);
+        const h5::Handle h5md = h5::create_group(file, "h5md");
+        h5::set_attribute(h5md, "version", std::vector<std::int32_t>{1, 0});
+        const h5::Handle author = h5::create_group(h5md, "author");
+        h5::set_attribute(author, "name", "edsim user");
+        const h5::Handle creator = h5::create_group(h5md, "creator");
+        h5::set_attribute(creator, "name", "edsim");
+        h5::set_attribute(creator, "version", engine_version());
+        const h5::Handle modules = h5::create_group(h5md, "modules");
+        const h5::Handle lees_edwards = h5::create_group(modules, "lees_edwards");
+        h5::set_attribute(lees_edwards, "version", std::vector<std::int32_t>{0, 1});
+        write_particles(file, run);
+        write_parameters(file, run);
+        write_observables(file, run);
+        image = h5::file_image(file);
     }
+    common::write_file_atomically(path, image);
 }
 
 }  // namespace edmd

@@ -651,10 +651,15 @@ void Simulation::collide(int i, int j) {
         last_collision_[k] = now_;
         if (rapid_collisions_[k] >= collapse_count) {
             std::ostringstream os;
-            os << "inelastic collapse: sphere " << identity_[k] << " collided " << collapse_count
-               << " times in a row, each within " << collapse_interval << " of the last, at t = "
-               << describe_time(now_) << " (restitution " << restitution
-               << "); raise [dynamics] restitution or turn on the TC model with [dynamics] tc_time > 0";
+            os << "sphere " << identity_[k] << " collided " << collapse_count << " times in a row, each within "
+               << collapse_interval << " of the last, at t = " << describe_time(now_);
+            if (dynamics_.restitution < 1.0)
+                os << ": inelastic collapse (restitution " << dynamics_.restitution
+                   << "); raise [dynamics] restitution or turn on the TC model with [dynamics] tc_time > 0";
+            else
+                os << " with elastic collisions, which is not inelastic collapse: the time between collisions has "
+                      "fallen to the clock's resolution (is [dynamics] shear_rate or [system] temperature too "
+                      "large, or the run so long that shear heating made the spheres this fast?)";
             throw SimulationError(os.str());
         }
     }
