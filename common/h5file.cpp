@@ -92,7 +92,10 @@ Handle create_file(const std::string& path) {
 Handle create_memory_file(const std::string& name) {
     const Handle fcpl = untimed(H5P_FILE_CREATE);
     const Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), "create a file access list"), H5Pclose);
-    check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "pin the HDF5 format version");
+    // The image of an open file in the 1.8 format (superblock 2) still carries the "open for
+    // writing" state and fails its checksum when read back; the earliest format (superblock 0)
+    // has neither, and every reader of 1.8 and later reads it.
+    check_status(H5Pset_libver_bounds(fapl, H5F_LIBVER_EARLIEST, H5F_LIBVER_V18), "pin the HDF5 format version");
     check_status(H5Pset_fapl_core(fapl, std::size_t{1} << 20, 0), "keep the file in memory");
     return Handle(check(H5Fcreate(name.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "create file " + name + " in memory"),
                   H5Fclose);

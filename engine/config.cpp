@@ -308,6 +308,34 @@ void validate(const RunConfig& config, const std::string& source) {
                          std::to_string(config.production_collisions()) + ")");
 }
 
+namespace {
+
+// Line `number` (from 1) of `text` as a message shows it: at most 60 characters, bytes outside
+// printable ASCII as \xNN, so that the key of a bad line is named even when TOML cannot parse it.
+std::string quoted_line(const std::string& text, std::size_t number) {
+    std::size_t begin = 0;
+    for (std::size_t line = 1; line < number && begin != std::string::npos; ++line) {
+        begin = text.find('\n', begin);
+        if (begin != std::string::npos) ++begin;
+    }
+    if (begin == std::string::npos || begin >= text.size()) return "``";
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    std::string out = "`";
+    for (std::size_t k = begin; k < end && k < begin + 60; ++k) {
+        const auto c = static_cast<unsigned char>(text[k]);
+        if (c >= 32 && c < 127) {
+            out += static_cast<char>(c);
+        } else {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "\\x%02X", c);
+            out += hex;
+        }
+    }
+    return out + (end > begin + 60 ? "...`" : "`");
+}
+
+}  // namespace
+
 RunConfig parse_config(const std::string& toml_text, const std::string& source) {
     toml::table root;
     try {
@@ -315,7 +343,8 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source) 
     } catch (const toml::parse_error& error) {
         const auto& where = error.source().begin;
         fail(source, "malformed TOML at line " + std::to_string(where.line) + ", column " +
-                         std::to_string(where.column) + ": " + std::string(error.description()));
+                         std::to_string(where.column) + " (" + quoted_line(toml_text, where.line) +
+                         "): " + std::string(error.description()));
     }
     RunConfig config;
     for (const auto& [section_key, section_node] : root) {

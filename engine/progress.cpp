@@ -43,7 +43,7 @@ void ProgressReporter::update(std::int64_t done, double seconds) {
     const double rate = span > 0 ? static_cast<double>(done - last_done_) / span
                                  : (seconds > 0 ? static_cast<double>(done) / seconds : 0.0);
     // The best rate counts only spans long enough to mean something.
-    if (span >= std::min(interval_, 1.0)) best_rate_ = std::max(best_rate_, rate);
+    if (span >= 0.5 * std::min(interval_, 1.0)) best_rate_ = std::max(best_rate_, rate);
     const double slowdown = rate > 0 && best_rate_ > 0 ? best_rate_ / rate : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
     const double percent = total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;

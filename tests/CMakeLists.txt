@@ -41,3 +41,10 @@ foreach(case incremental parallel methods preset-errors)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${case})
   set_tests_properties(study_${case} PROPERTIES LABELS pipeline TIMEOUT 600)
 endforeach()
+
+# Robustness: bad input, full disks, kills and concurrent writers, as a hostile user would try them.
+add_executable(edsim_robustness_tests test_edsim_robustness.cpp)
+target_link_libraries(edsim_robustness_tests PRIVATE engine GTest::gtest_main)
+target_compile_definitions(edsim_robustness_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>")
+add_dependencies(edsim_robustness_tests edsim)
+gtest_discover_tests(edsim_robustness_tests PROPERTIES LABELS robustness)

@@ -200,6 +200,8 @@ TEST_F(Cli, CorruptOrTruncatedCheckpointsAreRefused) {
     ASSERT_EQ(run("--version > " + (dir_ / "version.txt").string()).status, 0);
     std::string engine = read_bytes(dir_ / "version.txt");
     engine = engine.substr(0, engine.find('\n'));
+    ASSERT_EQ(engine.rfind("edsim ", 0), 0u) << "--version must print 'edsim VERSION': " << engine;
+    engine = engine.substr(6);
     ASSERT_FALSE(engine.empty());
     std::string other_engine = good;
     const std::size_t at = other_engine.find(engine);

@@ -44,12 +44,12 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
         std::string text, must_contain;
     };
     const std::vector<Case> cases = {
-        {"[system]\npacking_fraction = 0.8\n", "[system] packing_fraction = 0.8 is outside the allowed range (0, 0.7]"},
+        {"[system]\npacking_fraction = 0.8\n", "[system] packing_fraction = 0.8 is outside the allowed range [0.001, 0.7]"},
         {"[system]\npacking_fraction = 0\n", "packing_fraction"},
         {"[dynamics]\nrestitution = 1.2\n", "[dynamics] restitution = 1.2 is outside the allowed range (0, 1]"},
         {"[dynamics]\nrestitution = 0\n", "[dynamics] restitution"},
         {"[system]\nparticles = 400\n", "[system] particles = 400 is not 4k^3"},
-        {"[dynamics]\nshear_rate = -1\n", "[dynamics] shear_rate = -1.0 is outside the allowed range [0, inf)"},
+        {"[dynamics]\nshear_rate = -1\n", "[dynamics] shear_rate = -1.0 is outside the allowed range [0, 1000]"},
         {"[run]\nproduction = -5\n", "[run] production"},
         {"[run]\nequilibration = -1\n", "[run] equilibration"},
         {"[dynamics]\ntc_time = -1e-3\n", "[dynamics] tc_time"},
@@ -93,7 +93,8 @@ TEST(Config, EveryKeyIsDocumented) {
 TEST(Config, AutomaticShellWidensBeyondTheCacheInAFluid) {
     auto shell = [](int particles, double phi, const std::string& more) {
         return edmd::neighbour_shell_for(parse_config("[system]\nparticles = " + std::to_string(particles) +
-                                                          "\npacking_fraction = " + std::to_string(phi) + "\n" + more,
+                                                          "\npacking_fraction = " + std::to_string(phi) +
+                                                          "\n[sample]\nsnapshot_interval = 1e4\n" + more,
                                                       "shell.toml"));
     };
     for (const double phi : {0.45, 0.5, 0.54, 0.55, 0.59}) {
