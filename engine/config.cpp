@@ -48,8 +48,8 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::temperature, 1e-6, 1e6, false, false, {}},
         {"dynamics", "restitution", "1", "normal coefficient of restitution e; 1 = elastic",
          &RunConfig::restitution, 0, 1, true, false, {}},
-        {"dynamics", "shear_rate", "1/tau", "Lees-Edwards shear rate; 0 = plain periodic box",
-         &RunConfig::shear_rate, 0, 1e3, false, false, {}},
+        {"dynamics", "shear_rate", "1/tau", "Lees-Edwards shear rate; 0 = plain periodic box; the images' speed shear_rate * L may be at most 1000 times the thermal speed sqrt(temperature)",
+         &RunConfig::shear_rate, 0, 100, false, false, {}},
         {"dynamics", "tc_time", "tau", "TC model (Luding & McNamara): e = 1 within tc_time of a sphere's previous collision; 0 = off",
          &RunConfig::tc_time, 0, inf, false, true, {}},
         {"run", "seed", "1", "seed of the GSL mt19937 generator for the initial velocities",
@@ -289,6 +289,14 @@ void validate(const RunConfig& config, const std::string& source) {
                          std::to_string(config.particles) + " gives a box of " + format_real(L) +
                          " d per edge, more than 10^8 cells of the cell list: the allowed minimum packing fraction "
                          "for this N is " + format_real(static_cast<double>(config.particles) * std::numbers::pi / (6.0 * most_cells)));
+    // The images across y move at γ̇L; far beyond the thermal speed, spheres meet them at rates
+    // whose collision intervals reach the clock's resolution within a few collisions.
+    const double image_speed_ratio = config.shear_rate * L / std::sqrt(config.temperature);
+    if (image_speed_ratio > 1000.0)
+        fail(source, "[dynamics] shear_rate = " + format_real(config.shear_rate) + " moves the images at " +
+                         format_real(config.shear_rate * L) + " d/tau, " + format_real(image_speed_ratio) +
+                         " times the thermal speed sqrt(temperature); at most 1000 times is allowed, so shear_rate <= " +
+                         format_real(1000.0 * std::sqrt(config.temperature) / L));
     check_sampling(config, source);
     if (config.neighbours == "lists" && config.shear_rate > 0.0)
         fail(source, "[run] neighbours = \"lists\" needs shear_rate = 0: under shear the images across the boundary "

@@ -44,6 +44,25 @@ int widen_blocks(LargeArray<std::int32_t>& blocks, const LargeArray<std::int32_t
     return static_cast<int>(to);
 }
 
+}  // namespace
+
+std::string rapid_collisions_message(int sphere, int count, double interval, const std::string& when,
+                                     double restitution) {
+    std::ostringstream os;
+    os << "sphere " << sphere << " collided " << count << " times in a row, each within " << interval
+       << " of the last, at t = " << when;
+    if (restitution < 1.0)
+        os << ": inelastic collapse (restitution " << restitution
+           << "); raise [dynamics] restitution or turn on the TC model with [dynamics] tc_time > 0";
+    else
+        os << " with elastic collisions, which is not inelastic collapse: the time between collisions has fallen "
+              "to the clock's resolution (is [dynamics] shear_rate or [system] temperature too large, or the run so "
+              "long that shear heating made the spheres this fast?)";
+    return os.str();
+}
+
+namespace {
+
 std::string describe_time(double t) {
     std::ostringstream os;
     os.precision(10);
@@ -650,17 +669,8 @@ void Simulation::collide(int i, int j) {
         rapid_collisions_[k] = now_ - last_collision_[k] < collapse_interval ? rapid_collisions_[k] + 1 : 0;
         last_collision_[k] = now_;
         if (rapid_collisions_[k] >= collapse_count) {
-            std::ostringstream os;
-            os << "sphere " << identity_[k] << " collided " << collapse_count << " times in a row, each within "
-               << collapse_interval << " of the last, at t = " << describe_time(now_);
-            if (dynamics_.restitution < 1.0)
-                os << ": inelastic collapse (restitution " << dynamics_.restitution
-                   << "); raise [dynamics] restitution or turn on the TC model with [dynamics] tc_time > 0";
-            else
-                os << " with elastic collisions, which is not inelastic collapse: the time between collisions has "
-                      "fallen to the clock's resolution (is [dynamics] shear_rate or [system] temperature too "
-                      "large, or the run so long that shear heating made the spheres this fast?)";
-            throw SimulationError(os.str());
+            throw SimulationError(rapid_collisions_message(identity_[k], collapse_count, collapse_interval,
+                                                           describe_time(now_), dynamics_.restitution));
         }
     }
     if (dot(dr, g) >= 0.0) {

@@ -51,6 +51,12 @@ struct Dynamics {
 };
 
 // A failure of the dynamics itself (overlap beyond tolerance, inelastic collapse): the run stops.
+// The error of a sphere that collides `count` times in a row within `interval`: inelastic collapse
+// for e < 1 (with the advice to raise e or use the TC model), round-off at an extreme time scale
+// for e = 1, where raising the restitution is no advice at all.
+std::string rapid_collisions_message(int sphere, int count, double interval, const std::string& when,
+                                     double restitution);
+
 struct SimulationError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };

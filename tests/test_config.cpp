@@ -49,7 +49,7 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
         {"[dynamics]\nrestitution = 1.2\n", "[dynamics] restitution = 1.2 is outside the allowed range (0, 1]"},
         {"[dynamics]\nrestitution = 0\n", "[dynamics] restitution"},
         {"[system]\nparticles = 400\n", "[system] particles = 400 is not 4k^3"},
-        {"[dynamics]\nshear_rate = -1\n", "[dynamics] shear_rate = -1.0 is outside the allowed range [0, 1000]"},
+        {"[dynamics]\nshear_rate = -1\n", "[dynamics] shear_rate = -1.0 is outside the allowed range [0, 100]"},
         {"[run]\nproduction = -5\n", "[run] production"},
         {"[run]\nequilibration = -1\n", "[run] equilibration"},
         {"[dynamics]\ntc_time = -1e-3\n", "[dynamics] tc_time"},

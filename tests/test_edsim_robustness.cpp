@@ -19,6 +19,7 @@
 #include "config.hpp"
 #include "h5file.hpp"
 #include "progress.hpp"
+#include "simulation.hpp"
 
 // GCC 12 warns wrongly about std::string concatenation here (GCC bug 105651, fixed in GCC 13).
 #pragma GCC diagnostic ignored "-Wrestrict"
@@ -241,6 +242,7 @@ std::vector<Variant> bad_configs() {
     out.push_back({"[sample]\nthermo_interval = 1e-12\n", "thermo_interval"});
     out.push_back({"[sample]\nsnapshot_interval = 1e-300\n", "snapshot_interval"});
     out.push_back({"[system]\nparticles = 4000000\npacking_fraction = 0.001\n", "packing_fraction"});
+    out.push_back({"[dynamics]\nshear_rate = 100\n[system]\ntemperature = 1e-2\n", "shear_rate"});
     return out;
 }
 
@@ -449,25 +451,14 @@ correlator = "off"
     EXPECT_NE(blocked.error.find("delete " + out + ".checkpoint"), std::string::npos) << blocked.error;
 }
 
-// Item 5's last part: an elastic run is never told to raise its restitution.
-TEST_F(EdsimRobustness, TheCollapseMessageAdvisesRaisingOnlyARestitutionBelowOne) {
-    // Spheres at contact with e = 1 and an extreme rate: if the clock's resolution is reached, the
-    // message must say so instead of "raise the restitution".
-    const std::string config = write("c.toml", R"([system]
-particles = 500
-packing_fraction = 0.5
-[dynamics]
-shear_rate = 1000
-[run]
-equilibration = 0
-production = 2000
-[sample]
-correlator = "off"
-)");
-    const Outcome o = edsim({"run", config, "-o", path("r.h5").string(), "-q"});
-    if (o.status == 0) GTEST_SKIP() << "this rate stayed resolvable";
-    EXPECT_EQ(o.status, 3) << o.error;
-    EXPECT_EQ(o.error.find("raise [dynamics] restitution"), std::string::npos) << o.error;
+// Item 5's last part: an elastic run is never told to raise its restitution; an inelastic one is.
+TEST(CollapseMessage, AdvisesRaisingOnlyARestitutionBelowOne) {
+    const std::string elastic = edmd::rapid_collisions_message(3, 10, 1e-9, "1.5", 1.0);
+    EXPECT_EQ(elastic.find("raise [dynamics] restitution"), std::string::npos) << elastic;
+    EXPECT_NE(elastic.find("not inelastic collapse"), std::string::npos) << elastic;
+    const std::string inelastic = edmd::rapid_collisions_message(3, 10, 1e-9, "1.5", 0.5);
+    EXPECT_NE(inelastic.find("raise [dynamics] restitution"), std::string::npos) << inelastic;
+    EXPECT_NE(inelastic.find("sphere 3"), std::string::npos) << inelastic;
 }
 
 // --------------------------------------------------------------- what other tools see
