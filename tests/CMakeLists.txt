@@ -22,7 +22,8 @@ gtest_discover_tests(cli_tests PROPERTIES LABELS pipeline)
 add_test(NAME config_keys_documented
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_keys_doc.sh $<TARGET_FILE:edsim> ${CMAKE_SOURCE_DIR}/engine/README.md)
 set_tests_properties(config_keys_documented PROPERTIES LABELS pipeline)
-add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mdanalysis.py $<TARGET_FILE:edsim>)
+add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_mdanalysis.py $<TARGET_FILE:edsim>
+         ${CMAKE_SOURCE_DIR}/analysis/export_gsd.py)
 set_tests_properties(h5md_reader_opens_run_file PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
 
 # Analysis tests: statistics on synthetic data, and tables of real runs.
