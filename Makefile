@@ -30,7 +30,7 @@ EDPRESET := $(BUILD)/study/edpreset
 P := $(OUT)/$(PRESET)
 MANIFEST := figures/data-$(PRESET).sha256
 
-.PHONY: all study deps build check test bench-engine bench-shell bench clean verify rehash ci-study FORCE
+.PHONY: all study deps build check test bench-engine bench-shell bench-checkpoint bench clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
 # `make all` runs the study on every core unless the caller chose the parallelism with -j. The
@@ -84,7 +84,11 @@ bench-engine: build
 bench-shell: build
 	bench/shell.sh $(EDSIM) out/bench
 
-bench: bench-engine bench-shell
+# Seconds from SIGTERM to exit of an N = 256000 run with the paper's sampling (the checkpoint).
+bench-checkpoint: build
+	bench/checkpoint.sh $(EDSIM) out/bench
+
+bench: bench-engine bench-shell bench-checkpoint
 
 clean:
 	rm -rf $(BUILD)
@@ -97,7 +101,7 @@ $(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # Goals that need no preset do not read (or make) the fragment.
-NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell clean ci-study
+NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell bench-checkpoint clean ci-study
 ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.

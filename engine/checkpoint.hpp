@@ -29,7 +29,12 @@ public:
     template <typename T, typename Allocator>
     void put(const std::vector<T, Allocator>& values) {
         put(static_cast<std::uint64_t>(values.size()));
-        for (const T& v : values) put(v);
+        // Plain values in one append (the same bytes as one by one): a large run's state is
+        // gigabytes, and it must be saved inside a scheduler's grace period.
+        if constexpr (std::is_trivially_copyable_v<T>)
+            bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+        else
+            for (const T& v : values) put(v);
     }
     void put(const std::string& text) {
         put(static_cast<std::uint64_t>(text.size()));
@@ -61,7 +66,13 @@ public:
         if (count > (bytes_.size() - at_) / std::max<std::size_t>(sizeof(T), 1) + 1)
             throw CheckpointError("checkpoint: a list is longer than the file");
         values.resize(count);
-        for (T& v : values) get(v);
+        if constexpr (std::is_trivially_copyable_v<T>) {
+            need(count * sizeof(T));
+            std::memcpy(values.data(), bytes_.data() + at_, count * sizeof(T));
+            at_ += count * sizeof(T);
+        } else {
+            for (T& v : values) get(v);
+        }
     }
     void get(std::string& text) {
         std::uint64_t count = 0;
