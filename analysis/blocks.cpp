@@ -15,9 +15,10 @@ PooledBlocks pool(const std::vector<RunData>& runs, bool vacf) {
     for (const RunData& run : runs) {
         const Correlations& c = vacf ? run.vacf : run.msd;
         const StatePoint& s = run.state;
-        if (s.particles != first.state.particles || s.packing_fraction != first.state.packing_fraction ||
-            s.restitution != first.state.restitution || s.shear_rate != first.state.shear_rate)
-            throw InputError(run.path + ": another state point than " + first.path + " (runs are pooled per state point)");
+        const std::string difference = state_point_difference(s, first.state);
+        if (!difference.empty())
+            throw InputError(run.path + ": another state point than " + first.path + " (" + difference +
+                             "; runs are pooled per state point)");
         if (c.lag != c0.lag) throw InputError(run.path + ": another lag grid than " + first.path);
         out.blocks += c.blocks;
         out.sum.insert(out.sum.end(), c.sum.begin(), c.sum.end());

@@ -286,7 +286,20 @@ Table fit_table(const FitResult& fit, const std::string& command, const std::str
 
 namespace analysis {
 
+namespace {
+
+// Snapshots of several runs are pooled only within one state point.
+void require_state_point_of(const Frames& frames, const StatePoint& first, const std::string& first_path) {
+    const std::string difference = state_point_difference(frames.state, first);
+    if (!difference.empty())
+        throw InputError(frames.path + ": another state point than " + first_path + " (" + difference +
+                         "; snapshots are pooled per state point)");
+}
+
+}  // namespace
+
 Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr) {
+    if (paths.empty()) throw InputError("no run files given");
     constexpr double thickness = 1.0, cutoff = 1.4, bin = 0.05;
     constexpr int bins = 80;
     Table table;
@@ -297,8 +310,11 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
     int frames_seen = 0;
     std::vector<std::vector<double>> q6_samples(2), bond_samples(2);
     const char* planes[2] = {"xz", "xy"};
+    StatePoint first_state;
     for (const std::string& path : paths) {
         const Frames frames = read_frames(path);
+        if (&path == &paths.front()) first_state = frames.state;
+        else require_state_point_of(frames, first_state, paths.front());
         const double L = frames.box_length;
         const int slabs = static_cast<int>(std::floor(L / thickness));
         std::vector<double> centres;

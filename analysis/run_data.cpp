@@ -1,17 +1,50 @@
 #include "run_data.hpp"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
-#include <filesystem>
 
 #include "h5file.hpp"
+#include "output_file.hpp"
 
 namespace analysis {
 
 namespace h5 = common::h5;
 
 namespace {
+
+// Opens `path` read-only and checks it is an edsim run file (an H5MD root and a stored config).
+h5::Handle open_run_file(const std::string& path) {
+    try {
+        common::check_input_file(path, "run file");
+    } catch (const common::BadPath& e) {
+        throw InputError(e.what());
+    }
+    h5::Handle file;
+    try {
+        file = h5::open_file(path);
+    } catch (const h5::Error&) {
+        throw InputError(path + ": not an HDF5 file (or a truncated one)");
+    }
+    if (!h5::exists(file, "/h5md") || !h5::exists(file, "/parameters/config"))
+        throw InputError(path + ": not an edsim run file (no /h5md or /parameters/config)");
+    return file;
+}
+
+StatePoint read_state_point(hid_t file, const std::string& path) {
+    return parse_state_point(h5::read_string(file, "/parameters/config"), path);
+}
+
+// The one value of a scalar dataset; InputError when the dataset is empty.
+double read_scalar(hid_t file, const std::string& name, const std::string& path) {
+    const std::vector<double> values = h5::read_doubles(file, name);
+    if (values.size() != 1) throw InputError(path + ": " + name + " holds " + std::to_string(values.size()) + " values, not 1");
+    return values.front();
+}
+
+std::int64_t read_integer(hid_t file, const std::string& name, const std::string& path) {
+    const std::vector<std::int64_t> values = h5::read_int64s(file, name);
+    if (values.size() != 1) throw InputError(path + ": " + name + " holds " + std::to_string(values.size()) + " values, not 1");
+    return values.front();
+}
 
 Correlations read_correlations(hid_t file, const std::string& group_name, int components, const std::string& path) {
     const std::string where = path + ": /results/" + group_name;
@@ -20,104 +53,102 @@ Correlations read_correlations(hid_t file, const std::string& group_name, int co
     const h5::Handle group = h5::open_group(file, "/results/" + group_name);
     Correlations c;
     c.components = components;
-    try {
-        c.lag = h5::read_doubles(group, "lag");
-        c.lag_steps = h5::read_int64s(group, "lag_steps");
-        std::vector<hsize_t> dims;
-        c.origins = h5::read_int64s(group, "origins", &dims);
-        if (dims.size() != 2 || dims[1] != c.lag.size()) throw InputError(where + "/origins has the wrong shape");
-        c.blocks = static_cast<int>(dims[0]);
-        c.sum = h5::read_doubles(group, "sum");
-    } catch (const h5::Error& e) {
-        throw InputError(where + ": " + e.what());
-    }
+    c.lag = h5::read_doubles(group, "lag");
+    c.lag_steps = h5::read_int64s(group, "lag_steps");
+    if (c.lag.empty()) throw InputError(where + "/lag is empty");
+    if (c.lag_steps.size() != c.lag.size()) throw InputError(where + "/lag_steps does not match /lag");
+    std::vector<hsize_t> dims;
+    c.origins = h5::read_int64s(group, "origins", &dims);
+    if (dims.size() != 2 || dims[1] != c.lag.size()) throw InputError(where + "/origins has the wrong shape");
+    if (dims[0] == 0) throw InputError(where + "/origins holds no production blocks");
+    c.blocks = static_cast<int>(dims[0]);
+    c.sum = h5::read_doubles(group, "sum");
     if (c.sum.size() != c.origins.size() * static_cast<std::size_t>(components))
         throw InputError(where + "/sum has the wrong shape");
     return c;
 }
 
+// Positions or velocities [F][N][3] with F ≥ 1 and N the run's particle count.
+std::vector<double> read_frame_series(hid_t file, const std::string& name, const StatePoint& state,
+                                      const std::string& path, std::vector<hsize_t>& dims) {
+    const std::vector<double> values = h5::read_doubles(file, name, &dims);
+    if (dims.size() != 3 || dims[2] != 3) throw InputError(path + ": " + name + " is not [F][N][3]");
+    if (dims[0] == 0) throw InputError(path + ": " + name + " holds no snapshot frames");
+    if (dims[1] != static_cast<hsize_t>(state.particles))
+        throw InputError(path + ": " + name + " holds " + std::to_string(dims[1]) + " spheres, the config " +
+                         std::to_string(state.particles));
+    return values;
+}
+
+// The box edge vectors of every frame, rows (L, 0, 0), (offset, L, 0), (0, 0, L): 9 values a frame.
+std::vector<double> read_box_edges(hid_t file, std::size_t frames, const std::string& path) {
+    const std::string name = "/particles/all/box/edges/value";
+    std::vector<double> edges = h5::read_doubles(file, name);
+    if (edges.size() != 9 * frames)
+        throw InputError(path + ": " + name + " holds " + std::to_string(edges.size()) + " values, not 9 per frame for " +
+                         std::to_string(frames) + " frames");
+    for (std::size_t f = 0; f < frames; ++f)
+        if (!(edges[9 * f] > 0.0)) throw InputError(path + ": " + name + " has a box edge that is not positive");
+    return edges;
+}
+
+RunTotals read_totals(hid_t file, const StatePoint& state, const std::string& path) {
+    RunTotals t;
+    const auto pressure = h5::read_doubles(file, "/results/production/pressure_tensor");
+    if (pressure.size() != 9) throw InputError(path + ": /results/production/pressure_tensor is not 3x3");
+    std::copy(pressure.begin(), pressure.end(), t.pressure);
+    t.collision_frequency = read_scalar(file, "/results/production/collision_frequency", path);
+    t.overlaps = read_integer(file, "/parameters/counters/overlaps", path);
+    t.max_overlap = read_scalar(file, "/parameters/counters/max_overlap", path);
+    t.wall_seconds = read_scalar(file, "/parameters/counters/wall_time", path);
+    t.collisions_per_second = read_scalar(file, "/parameters/counters/collisions_per_second", path);
+    std::vector<hsize_t> dims, velocity_dims;
+    const auto positions = read_frame_series(file, "/particles/all/position/value", state, path, dims);
+    const auto velocities = read_frame_series(file, "/particles/all/velocity/value", state, path, velocity_dims);
+    if (velocity_dims != dims) throw InputError(path + ": /particles/all/velocity/value does not match the positions");
+    const std::ptrdiff_t frame = static_cast<std::ptrdiff_t>(dims[1] * 3);
+    t.final_positions.assign(positions.end() - frame, positions.end());
+    t.final_velocities.assign(velocities.end() - frame, velocities.end());
+    const auto edges = read_box_edges(file, dims[0], path);
+    t.box_length = edges[edges.size() - 9];
+    t.final_offset = edges[edges.size() - 6];  // row (offset, L, 0) of the last frame
+    return t;
+}
+
 }  // namespace
 
 RunData read_run(const std::string& path, bool need_vacf, bool need_msd) {
-    if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
+    const h5::Handle file = open_run_file(path);
     RunData run;
     run.path = path;
-    h5::Handle file;
     try {
-        file = h5::open_file(path);
-    } catch (const h5::Error&) {
-        throw InputError(path + ": not an HDF5 file");
-    }
-    if (!h5::exists(file, "/h5md") || !h5::exists(file, "/parameters/config"))
-        throw InputError(path + ": not an edsim run file (no /h5md or /parameters/config)");
-    try {
-        const toml::table config = toml::parse(h5::read_string(file, "/parameters/config"));
-        run.state.particles = config["system"]["particles"].value_or<std::int64_t>(0);
-        run.state.packing_fraction = config["system"]["packing_fraction"].value_or(0.0);
-        run.state.restitution = config["dynamics"]["restitution"].value_or(1.0);
-        run.state.shear_rate = config["dynamics"]["shear_rate"].value_or(0.0);
-        run.state.seed = config["run"]["seed"].value_or<std::int64_t>(0);
-        run.temperature = h5::read_doubles(file, "/results/production/temperature").at(0);
+        run.state = read_state_point(file, path);
+        run.temperature = read_scalar(file, "/results/production/temperature", path);
         run.config_sha256 = h5::read_string(file, "/parameters/config_sha256");
-    } catch (const toml::parse_error& e) {
-        throw InputError(path + ": /parameters/config is not valid TOML: " + std::string(e.description()));
-    } catch (const h5::Error& e) {
-        throw InputError(path + ": " + e.what());
-    }
-    if (need_vacf) run.vacf = read_correlations(file, "vacf", 9, path);
-    if (need_msd || h5::exists(file, "/results/msd")) run.msd = read_correlations(file, "msd", 3, path);
-    try {
-        RunTotals& t = run.totals;
-        const auto pressure = h5::read_doubles(file, "/results/production/pressure_tensor");
-        if (pressure.size() != 9) throw InputError(path + ": /results/production/pressure_tensor is not 3x3");
-        std::copy(pressure.begin(), pressure.end(), t.pressure);
-        t.collision_frequency = h5::read_doubles(file, "/results/production/collision_frequency").at(0);
-        t.overlaps = h5::read_int64s(file, "/parameters/counters/overlaps").at(0);
-        t.max_overlap = h5::read_doubles(file, "/parameters/counters/max_overlap").at(0);
-        t.wall_seconds = h5::read_doubles(file, "/parameters/counters/wall_time").at(0);
-        t.collisions_per_second = h5::read_doubles(file, "/parameters/counters/collisions_per_second").at(0);
-        std::vector<hsize_t> dims;
-        const auto positions = h5::read_doubles(file, "/particles/all/position/value", &dims);
-        if (dims.size() != 3 || dims[2] != 3) throw InputError(path + ": /particles/all/position/value is not [F][N][3]");
-        const std::size_t frame = dims[1] * 3;
-        t.final_positions.assign(positions.end() - static_cast<std::ptrdiff_t>(frame), positions.end());
-        const auto velocities = h5::read_doubles(file, "/particles/all/velocity/value");
-        if (velocities.size() != positions.size())
-            throw InputError(path + ": /particles/all/velocity/value does not match the positions");
-        t.final_velocities.assign(velocities.end() - static_cast<std::ptrdiff_t>(frame), velocities.end());
-        const auto edges = h5::read_doubles(file, "/particles/all/box/edges/value");
-        t.box_length = edges.at(edges.size() - 9);
-        t.final_offset = edges.at(edges.size() - 6);  // row (offset, L, 0) of the last frame
+        if (need_vacf) run.vacf = read_correlations(file, "vacf", 9, path);
+        if (need_msd || h5::exists(file, "/results/msd")) run.msd = read_correlations(file, "msd", 3, path);
+        run.totals = read_totals(file, run.state, path);
     } catch (const h5::Error& e) {
         throw InputError(path + ": " + e.what());
     }
     return run;
 }
 
-}  // namespace analysis
-
-namespace analysis {
-
 Frames read_frames(const std::string& path) {
-    if (!std::filesystem::exists(path)) throw InputError(path + ": no such file");
-    h5::Handle file;
-    try {
-        file = h5::open_file(path);
-    } catch (const h5::Error&) {
-        throw InputError(path + ": not an HDF5 file");
-    }
+    const h5::Handle file = open_run_file(path);
     Frames frames;
+    frames.path = path;
     try {
+        frames.state = read_state_point(file, path);
         std::vector<hsize_t> dims;
-        const auto positions = h5::read_doubles(file, "/particles/all/position/value", &dims);
-        if (dims.size() != 3 || dims[2] != 3) throw InputError(path + ": /particles/all/position/value is not [F][N][3]");
+        const auto positions = read_frame_series(file, "/particles/all/position/value", frames.state, path, dims);
         const std::size_t frame = dims[1] * 3;
         for (std::size_t f = 0; f < dims[0]; ++f)
             frames.positions.emplace_back(positions.begin() + static_cast<std::ptrdiff_t>(f * frame),
                                           positions.begin() + static_cast<std::ptrdiff_t>((f + 1) * frame));
-        const auto edges = h5::read_doubles(file, "/particles/all/box/edges/value");
-        for (std::size_t f = 0; f < dims[0]; ++f) frames.offsets.push_back(edges.at(9 * f + 3));
-        frames.box_length = edges.at(0);
+        const auto edges = read_box_edges(file, dims[0], path);
+        for (std::size_t f = 0; f < dims[0]; ++f) frames.offsets.push_back(edges[9 * f + 3]);
+        frames.box_length = edges[0];
     } catch (const h5::Error& e) {
         throw InputError(path + ": " + e.what());
     }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "state_point.hpp"
+
 namespace analysis {
 
 // Bad input (a missing file, a file that is not a run file, a missing dataset): the message names it.
@@ -14,11 +16,6 @@ struct InputError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-struct StatePoint {
-    std::int64_t particles = 0;
-    double packing_fraction = 0.0, restitution = 1.0, shear_rate = 0.0;
-    std::int64_t seed = 0;
-};
 
 // Correlator sums of one run: [block][lag][component] and origin counts [block][lag].
 struct Correlations {
@@ -50,12 +47,17 @@ struct RunData {
     RunTotals totals;
 };
 
-// The stored snapshots: positions [F][N][3] and the Lees–Edwards offset and box edge of each frame.
+// The stored snapshots: positions [F][N][3] and the Lees–Edwards offset and box edge of each frame,
+// with the run's state point (runs are pooled per state point).
 struct Frames {
+    std::string path;
+    StatePoint state;
     std::vector<std::vector<double>> positions;
     std::vector<double> offsets;
     double box_length = 0.0;
 };
+// Throws InputError naming the file when it is not an edsim run file or its snapshots are missing,
+// empty or of the wrong shape.
 Frames read_frames(const std::string& path);
 
 // Reads what the tables need; `need_vacf` / `need_msd` make those groups required (the msd is read

@@ -1,0 +1,63 @@
+#include "state_point.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <optional>
+
+#include "run_data.hpp"
+#include "table.hpp"
+
+namespace analysis {
+
+namespace {
+
+// The value of [section] key, or InputError naming it when it is absent or not a number.
+template <typename T>
+T required_key(const toml::table& config, const char* section, const char* key, const std::string& path) {
+    const std::optional<T> value = config[section][key].value<T>();
+    if (!value)
+        throw InputError(path + ": /parameters/config has no numeric [" + std::string(section) + "] " + key +
+                         " (not a config written by edsim)");
+    return *value;
+}
+
+}  // namespace
+
+StatePoint parse_state_point(const std::string& config_text, const std::string& path) {
+    toml::table config;
+    try {
+        config = toml::parse(config_text);
+    } catch (const toml::parse_error& e) {
+        throw InputError(path + ": /parameters/config is not valid TOML: " + std::string(e.description()));
+    }
+    StatePoint s;
+    s.particles = required_key<std::int64_t>(config, "system", "particles", path);
+    s.packing_fraction = required_key<double>(config, "system", "packing_fraction", path);
+    s.temperature = required_key<double>(config, "system", "temperature", path);
+    s.restitution = required_key<double>(config, "dynamics", "restitution", path);
+    s.shear_rate = required_key<double>(config, "dynamics", "shear_rate", path);
+    s.tc_time = required_key<double>(config, "dynamics", "tc_time", path);
+    s.seed = required_key<std::int64_t>(config, "run", "seed", path);
+    if (s.particles < 1) throw InputError(path + ": /parameters/config has particles = " + std::to_string(s.particles));
+    if (!(s.packing_fraction > 0.0 && s.packing_fraction < 1.0))
+        throw InputError(path + ": /parameters/config has packing_fraction = " + format_number(s.packing_fraction));
+    if (!(s.temperature > 0.0) || !std::isfinite(s.temperature))
+        throw InputError(path + ": /parameters/config has temperature = " + format_number(s.temperature));
+    return s;
+}
+
+std::string state_point_difference(const StatePoint& a, const StatePoint& b) {
+    auto differ = [](const char* name, double x, double y) {
+        return x == y ? std::string() : std::string(name) + " " + format_number(x) + " against " + format_number(y);
+    };
+    for (const std::string& d :
+         {differ("particles", static_cast<double>(a.particles), static_cast<double>(b.particles)),
+          differ("packing_fraction", a.packing_fraction, b.packing_fraction),
+          differ("restitution", a.restitution, b.restitution), differ("shear_rate", a.shear_rate, b.shear_rate),
+          differ("tc_time", a.tc_time, b.tc_time), differ("temperature", a.temperature, b.temperature)})
+        if (!d.empty()) return d;
+    return {};
+}
+
+}  // namespace analysis
