@@ -1,10 +1,9 @@
 #include "table.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+
+#include "output_file.hpp"
 
 namespace analysis {
 
@@ -12,32 +11,47 @@ std::string format_number(double value) {
     if (std::isnan(value)) return "nan";
     if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
     char text[40];
-    std::snprintf(text, sizeof text, "%.17g", value);  // printf is locale-independent for "C" numerics here
+    const auto end = std::to_chars(text, text + sizeof text, value).ptr;  // shortest text that reads back exactly
+    return std::string(text, end);
+}
+
+namespace {
+
+// "# columns: t[tau] psi[1] ...": the units, for a reader; tools take the names from the header row.
+std::string units_note(const std::vector<Column>& columns) {
+    std::string line = "# columns:";
+    for (const auto& c : columns) {
+        line.append(" ").append(c.name);
+        if (!c.unit.empty()) line.append("[").append(c.unit).append("]");
+    }
+    return line.append("\n");
+}
+
+std::string header_row(const std::vector<Column>& columns) {
+    std::string line;
+    for (std::size_t k = 0; k < columns.size(); ++k) line.append(k ? "\t" : "").append(columns[k].name);
+    return line.append("\n");
+}
+
+std::string row_text(const Table& table, std::size_t r) {
+    std::string line;
+    const auto& row = table.rows[r];
+    if (!table.row_labels.empty()) line.append(table.row_labels.at(r)).append(row.empty() ? "" : "\t");
+    for (std::size_t k = 0; k < row.size(); ++k) line.append(k ? "\t" : "").append(format_number(row[k]));
+    return line.append("\n");
+}
+
+}  // namespace
+
+std::string table_text(const Table& table) {
+    std::string text;
+    for (const auto& note : table.notes) text.append("# ").append(note).append("\n");
+    text += units_note(table.columns);
+    text += header_row(table.columns);
+    for (std::size_t r = 0; r < table.rows.size(); ++r) text += row_text(table, r);
     return text;
 }
 
-void write_table(const std::string& path, const Table& table) {
-    const std::string partial = path + ".partial";
-    {
-        std::ofstream out(partial, std::ios::trunc);
-        if (!out) throw std::runtime_error(path + ": cannot write the table");
-        for (const auto& note : table.notes) out << "# " << note << "\n";
-        out << "# columns:";
-        for (const auto& c : table.columns) out << " " << c.name << (c.unit.empty() ? "" : "[" + c.unit + "]");
-        out << "\n";
-        for (std::size_t r = 0; r < table.rows.size(); ++r) {
-            const auto& row = table.rows[r];
-            if (!table.row_labels.empty()) out << table.row_labels.at(r) << (row.empty() ? "" : "\t");
-            for (std::size_t k = 0; k < row.size(); ++k) out << (k ? "\t" : "") << format_number(row[k]);
-            out << "\n";
-        }
-        out.flush();
-        if (!out) {
-            std::remove(partial.c_str());
-            throw std::runtime_error(path + ": cannot write the table");
-        }
-    }
-    std::filesystem::rename(partial, path);
-}
+void write_table(const std::string& path, const Table& table) { common::write_file_atomically(path, table_text(table)); }
 
 }  // namespace analysis

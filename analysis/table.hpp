@@ -1,5 +1,7 @@
-// Plain-text tables: '#' header lines (the command, the inputs, the columns with units), then one
-// row per line, numbers as %.17g in the C locale, so identical input gives identical bytes.
+// Plain-text tables: '#' notes (the command, the inputs, a "# columns:" line with the units), then
+// one uncommented header row of column names, then one row per line, tab-separated. Numbers are
+// written in their shortest round-trip form (std::to_chars), so identical input gives identical
+// bytes and every number reads back exactly; "nan", "inf" and "-inf" stand for themselves.
 #pragma once
 
 #include <string>
@@ -20,7 +22,12 @@ struct Table {
 
 std::string format_number(double value);
 
-// Writes atomically: a temporary file beside `path`, renamed when complete.
+// The whole table as text, as write_table writes it.
+std::string table_text(const Table& table);
+
+// Writes the table to `path` atomically (PATH.partial, fsync, rename), or to standard output when
+// `path` is "-". Throws common::WriteFailed, leaving nothing behind. The caller checks the path and
+// holds its lock.
 void write_table(const std::string& path, const Table& table);
 
 }  // namespace analysis

@@ -142,11 +142,15 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
                          table.string())),
               0);
     std::ifstream in(table);
-    std::string line, header;
+    std::string line, header, names;
     std::vector<std::vector<std::string>> rows;
     while (std::getline(in, line)) {
         if (line.rfind("# columns:", 0) == 0) header = line;
         if (line.empty() || line[0] == '#') continue;
+        if (names.empty()) {  // the header row of column names
+            names = line;
+            continue;
+        }
         std::istringstream cells(line);
         std::vector<std::string> row;
         std::string cell;
@@ -156,6 +160,7 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
     // The columns in DESIGN.md's order.
     EXPECT_NE(header.find("run phi[1] restitution[1] shear_rate[1/tau] N[1] seed[1] T[m d^2/tau^2] T_over_shear2"),
               std::string::npos) << header;
+    EXPECT_EQ(names.rfind("run\tphi\trestitution\tshear_rate\tN\tseed\tT\tT_over_shear2\t", 0), 0u) << names;
     ASSERT_EQ(rows.size(), 2u);
     auto value = [&](int row, int column) { return std::stod(rows[row].at(column)); };
     // Columns: 0 run, 6 T, 8 Z, 9 Z_CS, 18 Q6, 19 crystallised, 20 overlaps.
