@@ -1,20 +1,36 @@
-// edstat: reduces run files to tables. Bad input (missing file, not a run file, missing dataset)
-// exits with status 2 and one message naming it; no table is written then.
+// edstat: reduces run files to tables. Before any work every input is checked (a readable regular
+// file, none given twice) and every output path too (never an input, a device, a link or a
+// directory); each output is locked while it is made and appears whole or not at all.
+// Exit statuses: 0 ok, 1 internal error, 2 bad input, 4 write failed, 5 output busy.
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
-
 #include <cmath>
+#include <cstdio>
+#include <memory>
 
 #include "fit.hpp"
+#include "h5file.hpp"
+#include "input_files.hpp"
+#include "output_file.hpp"
 #include "reductions.hpp"
 #include "table_reader.hpp"
+#include "tools_version.hpp"
 
-int main(int argc, char** argv) {
-    CLI::App app{"edstat: tables of psi(t), MSD and run summaries from edsim run files"};
-    app.require_subcommand(1);
+namespace {
+
+struct Options {
+    std::string command;  // the command line, for the tables' first note
     std::vector<std::string> inputs;
     std::string output;
+    std::string gr_output;
+    bool gr_given = false;
+    bool no_wall_clock = false;
+    std::string fit_input, fit_column, fit_model = "power", fit_window, fit_x = "t";
+    bool fit_auto = false, fit_abs = false;
+    double fit_below = INFINITY;
+};
+
+void add_run_commands(CLI::App& app, Options& o) {
     const std::vector<std::pair<std::string, std::string>> commands = {
         {"vacf", "velocity autocorrelation psi_ij(t) with errors; run files of one state point are pooled"},
         {"msd", "affine-free mean squared displacement with errors and slopes; runs of one state point are pooled"},
@@ -22,82 +38,144 @@ int main(int argc, char** argv) {
         {"q6", "planar q6 in the vorticity and shear planes with the noise floor, global Q6, crystal fraction"}};
     for (const auto& [name, help] : commands) {
         CLI::App* sub = app.add_subcommand(name, help);
-        sub->add_option("runs", inputs, "run files")->required();
-        sub->add_option("-o,--output", output, "the table to write")->required();
+        sub->add_option("runs", o.inputs, "run files")->required();
+        sub->add_option("-o,--output", o.output, "the table to write ('-': standard output)")->required();
     }
-    std::string gr_output;
-    app.get_subcommand("q6")->add_option("--gr", gr_output, "also write the slabs' 2D g(r) to this table");
-    bool no_wall_clock = false;
-    app.get_subcommand("summary")->add_flag("--no-wall-clock", no_wall_clock,
+    app.get_subcommand("q6")->add_option("--gr", o.gr_output, "also write the slabs' 2D g(r) to this table ('-': standard output)");
+    app.get_subcommand("summary")->add_flag("--no-wall-clock", o.no_wall_clock,
                                             "leave out collisions_per_s and wall_s, so identical runs give identical bytes");
-    std::string fit_input, fit_column, fit_model = "power", fit_window, fit_x = "t";
-    bool fit_auto = false, fit_abs = false;
-    double fit_below = INFINITY;
+}
+
+void add_fit_command(CLI::App& app, Options& o) {
     CLI::App* fit = app.add_subcommand("fit", "weighted least-squares fit of one table column (power, exp, stretched)");
-    fit->add_option("table", fit_input, "an edstat table")->required();
-    fit->add_option("--column", fit_column, "the column to fit (its errors are COLUMN_err)")->required();
-    fit->add_option("--model", fit_model, "power: A t^-alpha | exp: A exp(-t/tau) | stretched: A exp(-(t/tau)^beta)")
+    fit->add_option("table", o.fit_input, "an edstat table")->required();
+    fit->add_option("--column", o.fit_column, "the column to fit (its errors are COLUMN_err)")->required();
+    fit->add_option("--model", o.fit_model, "power: A t^-alpha | exp: A exp(-t/tau) | stretched: A exp(-(t/tau)^beta)")
         ->check(CLI::IsMember({"power", "exp", "stretched"}));
-    fit->add_option("--window", fit_window, "t1:t2, the range of the x column to fit");
-    fit->add_option("--x", fit_x, "the x column (default t)");
-    fit->add_flag("--auto", fit_auto, "fit where the column stands above three standard errors");
-    fit->add_option("--below", fit_below, "with --auto: start the window where the column first falls below this value (the tail)");
-    fit->add_flag("--abs", fit_abs, "fit the magnitude |C| (a tail that changes sign, e.g. a caged psi)");
-    fit->add_option("-o,--output", output, "the fit table to write")->required();
+    fit->add_option("--window", o.fit_window, "t1:t2, the range of the x column to fit");
+    fit->add_option("--x", o.fit_x, "the x column (default t)");
+    fit->add_flag("--auto", o.fit_auto, "fit where the column stands above three standard errors");
+    fit->add_option("--below", o.fit_below, "with --auto: start the window where the column first falls below this value (the tail)");
+    fit->add_flag("--abs", o.fit_abs, "fit the magnitude |C| (a tail that changes sign, e.g. a caged psi)");
+    fit->add_option("-o,--output", o.output, "the fit table to write ('-': standard output)")->required();
+}
+
+// The outputs of the command, the table first.
+std::vector<std::string> outputs_of(const Options& o) {
+    std::vector<std::string> outputs = {o.output};
+    if (o.gr_given) outputs.push_back(o.gr_output);
+    return outputs;
+}
+
+// Every output path is checked against every input before any work is done ("-" is standard output).
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+        if (outputs[k] != "-") common::check_output_path(outputs[k], inputs);
+        for (std::size_t j = 0; j < k; ++j)
+            if (outputs[j] == outputs[k])
+                throw common::BadPath(outputs[k] + ": given as two outputs (-o and --gr); name two files");
+    }
+}
+
+// One lock per output file, held until every table is written.
+std::vector<std::unique_ptr<common::OutputLock>> lock_outputs(const std::vector<std::string>& outputs) {
+    std::vector<std::unique_ptr<common::OutputLock>> locks;
+    for (const std::string& path : outputs)
+        if (path != "-") locks.push_back(std::make_unique<common::OutputLock>(path));
+    return locks;
+}
+
+std::pair<double, double> parse_window(const std::string& window) {
+    const auto colon = window.find(':');
+    double t1 = 0.0, t2 = 0.0;
+    if (colon == std::string::npos || !analysis::parse_number(window.substr(0, colon), t1) ||
+        !analysis::parse_number(window.substr(colon + 1), t2))
+        throw analysis::InputError("--window " + window + " is not of the form t1:t2");
+    return {t1, t2};
+}
+
+void run_fit(const Options& o) {
+    const analysis::ReadTable input = analysis::read_table(o.fit_input);
+    const auto x = input.column(o.fit_x), sigma = input.column(o.fit_column + "_err");
+    auto y = input.column(o.fit_column);
+    if (o.fit_abs)
+        for (double& value : y) value = std::fabs(value);
+    double t1 = 0.0, t2 = INFINITY;
+    if (o.fit_auto) {
+        std::tie(t1, t2) = analysis::significant_window(x, y, sigma, o.fit_below);
+        if (t1 < 0)
+            throw analysis::InputError(o.fit_input + ": column " + o.fit_column + " never stands 3 errors above 0" +
+                                       (std::isfinite(o.fit_below) ? " below " + std::to_string(o.fit_below) : std::string()));
+    } else if (!o.fit_window.empty()) {
+        std::tie(t1, t2) = parse_window(o.fit_window);
+    }
+    const analysis::FitResult f = analysis::fit_model(o.fit_model, x, y, sigma, t1, t2);
+    const std::string column = o.fit_abs ? "|" + o.fit_column + "|" : o.fit_column;
+    analysis::write_table(o.output, analysis::fit_table(f, o.command, o.fit_input, column));
+}
+
+void run_q6(const Options& o) {
+    analysis::Table gr;
+    const analysis::Table table = analysis::q6_table(o.inputs, o.command, o.gr_given ? &gr : nullptr);
+    analysis::write_table(o.output, table);
+    if (o.gr_given) analysis::write_table(o.gr_output, gr);
+}
+
+void run_reduction(const Options& o, bool vacf, bool msd) {
+    std::vector<analysis::RunData> runs;
+    for (const auto& path : o.inputs) runs.push_back(analysis::read_run(path, vacf, msd));
+    const analysis::Table table = vacf  ? analysis::vacf_table(runs, o.command)
+                                  : msd ? analysis::msd_table(runs, o.command)
+                                        : analysis::summary_table(runs, o.command, !o.no_wall_clock);
+    analysis::write_table(o.output, table);
+}
+
+int fail(int status, const char* message) {
+    std::fprintf(stderr, "edstat: error: %s\n", message);
+    return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"edstat: tables of psi(t), MSD and run summaries from edsim run files"};
+    app.set_version_flag("--version", "edstat " + common::tools_version());
+    app.require_subcommand(1);
+    Options o;
+    add_run_commands(app, o);
+    add_fit_command(app, o);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         const int code = app.exit(e);
-        return code == 0 ? 0 : 2;
+        return code == 0 ? common::exit_status::ok : common::exit_status::bad_input;
     }
-    std::string command = "edstat";
-    for (int k = 1; k < argc; ++k) command += std::string(" ") + argv[k];
+    o.command = "edstat";
+    for (int k = 1; k < argc; ++k) o.command += std::string(" ") + argv[k];
+    o.gr_given = app.got_subcommand("q6") && app.get_subcommand("q6")->get_option("--gr")->count() > 0;
+    const bool fit = app.got_subcommand("fit");
+    const std::vector<std::string> inputs = fit ? std::vector<std::string>{o.fit_input} : o.inputs;
     try {
-        if (app.got_subcommand("fit")) {
-            const analysis::ReadTable input = analysis::read_table(fit_input);
-            const auto x = input.column(fit_x), sigma = input.column(fit_column + "_err");
-            auto y = input.column(fit_column);
-            if (fit_abs)
-                for (double& value : y) value = std::fabs(value);
-            double t1 = 0.0, t2 = INFINITY;
-            if (fit_auto) {
-                std::tie(t1, t2) = analysis::significant_window(x, y, sigma, fit_below);
-                if (t1 < 0) throw analysis::InputError(fit_input + ": column " + fit_column + " never stands 3 errors above 0" +
-                                                   (std::isfinite(fit_below) ? " below " + std::to_string(fit_below) : std::string()));
-            } else if (!fit_window.empty()) {
-                const auto colon = fit_window.find(':');
-                try {
-                    if (colon == std::string::npos) throw std::invalid_argument("no colon");
-                    t1 = std::stod(fit_window.substr(0, colon));
-                    t2 = std::stod(fit_window.substr(colon + 1));
-                } catch (const std::exception&) {
-                    throw analysis::InputError("--window " + fit_window + " is not of the form t1:t2");
-                }
-            }
-            const analysis::FitResult f = analysis::fit_model(fit_model, x, y, sigma, t1, t2);
-            analysis::write_table(output, analysis::fit_table(f, command, fit_input, fit_abs ? "|" + fit_column + "|" : fit_column));
-            return 0;
-        }
-        if (app.got_subcommand("q6")) {
-            analysis::Table gr;
-            const analysis::Table table = analysis::q6_table(inputs, command, gr_output.empty() ? nullptr : &gr);
-            analysis::write_table(output, table);
-            if (!gr_output.empty()) analysis::write_table(gr_output, gr);
-            return 0;
-        }
-        const bool vacf = app.got_subcommand("vacf"), msd = app.got_subcommand("msd");
-        std::vector<analysis::RunData> runs;
-        for (const auto& path : inputs) runs.push_back(analysis::read_run(path, vacf, msd));
-        const analysis::Table table = vacf ? analysis::vacf_table(runs, command)
-                                      : msd ? analysis::msd_table(runs, command)
-                                            : analysis::summary_table(runs, command, !no_wall_clock);
-        analysis::write_table(output, table);
+        const std::vector<std::string> outputs = outputs_of(o);
+        check_outputs(outputs, inputs);
+        analysis::check_input_files(inputs, fit ? "table" : "run file");
+        const auto locks = lock_outputs(outputs);
+        if (fit) run_fit(o);
+        else if (app.got_subcommand("q6")) run_q6(o);
+        else run_reduction(o, app.got_subcommand("vacf"), app.got_subcommand("msd"));
     } catch (const analysis::InputError& e) {
-        std::fprintf(stderr, "edstat: error: %s\n", e.what());
-        return 2;
+        return fail(common::exit_status::bad_input, e.what());
+    } catch (const common::BadPath& e) {
+        return fail(common::exit_status::bad_input, e.what());
+    } catch (const common::h5::Error& e) {
+        return fail(common::exit_status::bad_input, e.what());
+    } catch (const common::WriteFailed& e) {
+        return fail(common::exit_status::write_failed, e.what());
+    } catch (const common::OutputBusy& e) {
+        return fail(common::exit_status::busy, e.what());
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "edstat: error: %s\n", e.what());
-        return 2;
+        const std::string message = std::string("internal error (please report it): ") + e.what();
+        return fail(common::exit_status::internal_error, message.c_str());
     }
-    return 0;
+    return common::exit_status::ok;
 }
