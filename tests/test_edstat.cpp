@@ -1,5 +1,7 @@
 // `edstat` as a user runs it: tables from real run files, and bad input refused with exit 2.
 #include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -8,13 +10,16 @@
 #include <fstream>
 #include <sstream>
 
+#include "h5file.hpp"
+#include "output_file.hpp"
+#include "sha256.hpp"
 #include "table_reader.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& command, std::string* err = nullptr) {
+int run_status(const std::string& command, std::string* err = nullptr) {
     const fs::path err_file = fs::temp_directory_path() / ("edstat_test_stderr_" + std::to_string(getpid()) + ".txt");
     const int raw = std::system((command + " 2> " + err_file.string()).c_str());
     if (err) {
@@ -51,18 +56,25 @@ protected:
         // For the summary: a melted fluid of 500 and a superheated FCC crystal of 500.
         for (const auto& [name, seed, correlator] : {std::tuple{"a", 1, "multitau"}, std::tuple{"b", 2, "multitau"},
                                                       std::tuple{"quiet", 3, "off"}, std::tuple{"fluid", 4, "off"},
-                                                      std::tuple{"crystal", 5, "off"}}) {
+                                                      std::tuple{"crystal", 5, "off"}, std::tuple{"tc", 6, "multitau"},
+                                                      std::tuple{"hot", 7, "multitau"}}) {
             const std::string n = std::string(name) == "fluid" || std::string(name) == "crystal" ? "500" : "108";
             const std::string phi = std::string(name) == "crystal" ? "0.55" : "0.3";
             const std::string length = std::string(name) == "fluid" || std::string(name) == "crystal"
                                            ? "equilibration = 300\nproduction = 500\n"
+                                       : std::string(name) == "tc" || std::string(name) == "hot"
+                                           ? "equilibration = 100\nproduction = 300\n"
                                            : "equilibration = 100\nproduction = 3000\n";
+            // Two more runs of a's N and phi that differ in one state key each: tc_time and T0.
+            const std::string system_extra = std::string(name) == "hot" ? "temperature = 2.0\n" : "";
+            const std::string dynamics = std::string(name) == "tc" ? "[dynamics]\ntc_time = 0.001\n" : "";
             std::ofstream(dir_ / (std::string(name) + ".toml"))
-                << "[system]\nparticles = " << n << "\npacking_fraction = " << phi << "\n[run]\n" << length
+                << "[system]\nparticles = " << n << "\npacking_fraction = " << phi << "\n" << system_extra << dynamics
+                << "[run]\n" << length
                 << "blocks = 20\nseed = " << seed << "\n[sample]\ninterval = 0.025\ncorrelator = \"" << correlator << "\"\n";
             const std::string command = std::string(EDSIM_BINARY) + " run " + (dir_ / (std::string(name) + ".toml")).string() +
                                         " -o " + (dir_ / (std::string(name) + ".h5")).string();
-            ASSERT_EQ(run(command), 0) << command;
+            ASSERT_EQ(run_status(command), 0) << command;
         }
     }
     static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -71,13 +83,60 @@ protected:
 
 fs::path Edstat::dir_;
 
-std::string edstat(const std::string& arguments) { return std::string(EDSTAT_BINARY) + " " + arguments; }
+// EDSTAT_UNDER_TEST (optional) names another edstat binary to hold to the same contract, e.g. an
+// older build, to see which of these tests it fails.
+std::string edstat_binary() {
+    const char* other = std::getenv("EDSTAT_UNDER_TEST");
+    return other && *other ? other : EDSTAT_BINARY;
+}
+
+// Every call is bounded: an edstat that blocks on a FIFO or loops must fail the test, not hang it.
+std::string edstat(const std::string& arguments) { return "timeout 20 " + edstat_binary() + " " + arguments; }
+
+std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+std::string file_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The names in `dir` that end in ".partial" or ".lock": what a failed or refused write must not leave.
+std::vector<std::string> leftovers(const fs::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        if (name.ends_with(".partial") || name.ends_with(".lock")) names.push_back(name);
+    }
+    return names;
+}
+
+// A copy of `from` at `to`, changed in place with the HDF5 C API by `change`(file).
+template <typename Change>
+void damaged_copy(const fs::path& from, const fs::path& to, Change change) {
+    fs::copy_file(from, to, fs::copy_options::overwrite_existing);
+    const hid_t file = H5Fopen(to.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0) << to;
+    change(file);
+    H5Fclose(file);
+}
+
+// Replaces the dataset `name` by an empty one of shape `dims` (a zero in them) of doubles.
+void replace_with_empty(hid_t file, const std::string& name, const std::vector<hsize_t>& dims) {
+    ASSERT_GE(H5Ldelete(file, name.c_str(), H5P_DEFAULT), 0) << name;
+    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+    const hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(set, 0) << name;
+    H5Dclose(set);
+    H5Sclose(space);
+}
 
 }  // namespace
 
 TEST_F(Edstat, VacfStartsAtOneAndIsIsotropicAtRest) {
     const fs::path table = dir_ / "vacf.tsv";
-    ASSERT_EQ(run(edstat("vacf " + (dir_ / "a.h5").string() + " " + (dir_ / "b.h5").string() + " -o " + table.string())), 0);
+    ASSERT_EQ(run_status(edstat("vacf " + (dir_ / "a.h5").string() + " " + (dir_ / "b.h5").string() + " -o " + table.string())), 0);
     const Rows t = read_table(table);
     ASSERT_GT(t.rows.size(), 40u);
     for (const char* c : {"psi", "psi_xx", "psi_yy", "psi_zz", "psi_xz"}) EXPECT_EQ(t.at(0, c), 1.0) << c;
@@ -102,9 +161,9 @@ TEST_F(Edstat, IdenticalInputGivesIdenticalBytes) {
     for (const char* kind : {"vacf", "msd", "summary", "q6"}) {
         const fs::path one = dir_ / (std::string(kind) + "_1.tsv"), two = dir_ / (std::string(kind) + "_2.tsv");
         const std::string inputs = (dir_ / "a.h5").string() + " ";
-        ASSERT_EQ(run(edstat(std::string(kind) + " " + inputs + "-o " + one.string())), 0);
+        ASSERT_EQ(run_status(edstat(std::string(kind) + " " + inputs + "-o " + one.string())), 0);
         fs::copy_file(one, two, fs::copy_options::overwrite_existing);
-        ASSERT_EQ(run(edstat(std::string(kind) + " " + inputs + "-o " + one.string())), 0);
+        ASSERT_EQ(run_status(edstat(std::string(kind) + " " + inputs + "-o " + one.string())), 0);
         std::ifstream a(one, std::ios::binary), b(two, std::ios::binary);
         std::stringstream sa, sb;
         sa << a.rdbuf();
@@ -116,7 +175,7 @@ TEST_F(Edstat, IdenticalInputGivesIdenticalBytes) {
 
 TEST_F(Edstat, MsdIsBallisticThenDiffusive) {
     const fs::path table = dir_ / "msd.tsv";
-    ASSERT_EQ(run(edstat("msd " + (dir_ / "a.h5").string() + " -o " + table.string())), 0);
+    ASSERT_EQ(run_status(edstat("msd " + (dir_ / "a.h5").string() + " -o " + table.string())), 0);
     const Rows t = read_table(table);
     ASSERT_GT(t.rows.size(), 40u);
     // Free flight at the shortest lag (0.025 τ, a quarter of the mean free time): slope near 2.
@@ -138,7 +197,7 @@ TEST_F(Edstat, MsdIsBallisticThenDiffusive) {
 
 TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
     const fs::path table = dir_ / "summary.tsv";
-    ASSERT_EQ(run(edstat("summary " + (dir_ / "fluid.h5").string() + " " + (dir_ / "crystal.h5").string() + " -o " +
+    ASSERT_EQ(run_status(edstat("summary " + (dir_ / "fluid.h5").string() + " " + (dir_ / "crystal.h5").string() + " -o " +
                          table.string())),
               0);
     std::ifstream in(table);
@@ -176,24 +235,24 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
 
 TEST_F(Edstat, FitsTheVacfAndRefusesUnknownColumnsAndEmptyWindows) {
     const fs::path vacf = dir_ / "fit_input.tsv", fit = dir_ / "fit.tsv";
-    ASSERT_EQ(run(edstat("vacf " + (dir_ / "a.h5").string() + " -o " + vacf.string())), 0);
-    ASSERT_EQ(run(edstat("fit " + vacf.string() + " --column psi --model exp --auto -o " + fit.string())), 0);
+    ASSERT_EQ(run_status(edstat("vacf " + (dir_ / "a.h5").string() + " -o " + vacf.string())), 0);
+    ASSERT_EQ(run_status(edstat("fit " + vacf.string() + " --column psi --model exp --auto -o " + fit.string())), 0);
     const Rows t = read_table(fit);
     ASSERT_EQ(t.rows.size(), 1u);
     // ψ of a dilute-ish elastic fluid starts near exp(−t/τ) with τ of the order of the mean free time (~0.1).
     EXPECT_GT(t.at(0, "tau"), 0.03);
     EXPECT_LT(t.at(0, "tau"), 0.5);
     std::string err;
-    EXPECT_EQ(run(edstat("fit " + vacf.string() + " --column psi_zx -o " + (dir_ / "x.tsv").string()), &err), 2);
+    EXPECT_EQ(run_status(edstat("fit " + vacf.string() + " --column psi_zx -o " + (dir_ / "x.tsv").string()), &err), 2);
     EXPECT_NE(err.find("psi_zx"), std::string::npos) << err;
-    EXPECT_EQ(run(edstat("fit " + vacf.string() + " --column psi --window 1000:2000 -o " + (dir_ / "x.tsv").string()), &err), 2);
+    EXPECT_EQ(run_status(edstat("fit " + vacf.string() + " --column psi --window 1000:2000 -o " + (dir_ / "x.tsv").string()), &err), 2);
     EXPECT_NE(err.find("window"), std::string::npos) << err;
     EXPECT_FALSE(fs::exists(dir_ / "x.tsv"));
 }
 
 TEST_F(Edstat, Q6TableHasBothPlanesWithTheirNoiseFloorAndAGr) {
     const fs::path table = dir_ / "q6.tsv", gr = dir_ / "gr.tsv";
-    ASSERT_EQ(run(edstat("q6 " + (dir_ / "fluid.h5").string() + " -o " + table.string() + " --gr " + gr.string())), 0);
+    ASSERT_EQ(run_status(edstat("q6 " + (dir_ / "fluid.h5").string() + " -o " + table.string() + " --gr " + gr.string())), 0);
     const Rows t = read_table(table);
     ASSERT_EQ(t.rows.size(), 2u);
     for (std::size_t r = 0; r < 2; ++r) {
@@ -226,9 +285,308 @@ TEST_F(Edstat, BadInputExitsTwoNamingItAndWritesNoTable) {
     };
     for (const auto& c : cases) {
         std::string err;
-        EXPECT_EQ(run(edstat(c.arguments + " -o " + table.string()), &err), 2) << c.arguments;
+        EXPECT_EQ(run_status(edstat(c.arguments + " -o " + table.string()), &err), 2) << c.arguments;
         EXPECT_NE(err.find(c.must_name), std::string::npos) << err;
         EXPECT_FALSE(fs::exists(table)) << c.arguments;
         EXPECT_FALSE(fs::exists(table.string() + ".partial"));
     }
+}
+
+// ---- Outputs that must never be written: an input, a device or FIFO, a link, a directory ----
+
+TEST_F(Edstat, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
+    const fs::path run = dir_ / "a.h5", alias = dir_ / "a_alias.h5";
+    fs::remove(alias);
+    fs::create_hard_link(run, alias);
+    const std::string before = common::sha256_hex(file_bytes(run));
+    struct Case {
+        std::string arguments, must_name;
+    };
+    const std::vector<Case> cases = {
+        {"vacf " + quoted(run) + " -o " + quoted(run), "a.h5"},
+        {"msd " + quoted(run) + " -o " + quoted(alias), "a_alias.h5"},
+        {"summary " + quoted(run) + " -o " + quoted(run), "a.h5"},
+        {"q6 " + quoted(run) + " -o " + quoted(dir_ / "q6_in.tsv") + " --gr " + quoted(run), "a.h5"},
+    };
+    for (const auto& c : cases) {
+        std::string err;
+        EXPECT_EQ(run_status(edstat(c.arguments), &err), 2) << c.arguments;
+        EXPECT_NE(err.find(c.must_name), std::string::npos) << err;
+        EXPECT_EQ(common::sha256_hex(file_bytes(run)), before) << "the run file was changed by: " << c.arguments;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "q6_in.tsv"));
+    EXPECT_TRUE(leftovers(dir_).empty());
+    fs::remove(alias);
+}
+
+TEST_F(Edstat, AFifoOrASymlinkAsOutputIsRefusedAndLeftAsItWas) {
+    const fs::path fifo = dir_ / "out.fifo", target = dir_ / "target.tsv", link = dir_ / "link.tsv";
+    fs::remove(fifo);
+    fs::remove(link);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+    std::ofstream(target) << "keep me\n";
+    fs::create_symlink(target, link);
+    for (const std::string kind : {"vacf", "msd", "summary", "q6"}) {
+        std::string err;
+        EXPECT_EQ(run_status(edstat(kind + " " + quoted(dir_ / "a.h5") + " -o " + quoted(fifo)), &err), 2) << kind;
+        EXPECT_NE(err.find("out.fifo"), std::string::npos) << err;
+        EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo))) << kind << ": the FIFO was replaced";
+        EXPECT_EQ(run_status(edstat(kind + " " + quoted(dir_ / "a.h5") + " -o " + quoted(link)), &err), 2) << kind;
+        EXPECT_NE(err.find("link.tsv"), std::string::npos) << err;
+        EXPECT_TRUE(fs::is_symlink(fs::symlink_status(link))) << kind << ": the link was replaced";
+        EXPECT_EQ(file_bytes(target), "keep me\n");
+    }
+    EXPECT_TRUE(leftovers(dir_).empty());
+    fs::remove(fifo);
+    fs::remove(link);
+    fs::remove(target);
+}
+
+TEST_F(Edstat, UnusableOutputPathsExitTwoBeforeAnyWorkAndLeaveNothing) {
+    const fs::path work = dir_ / "paths";
+    fs::create_directories(work / "sub");
+    const std::string in = " " + quoted(dir_ / "a.h5");
+    for (const std::string output : {"sub", "''", "x/", "sub/", "missing/x.tsv"}) {
+        for (const std::string kind : {"vacf", "msd"}) {
+            std::string err;
+            const std::string command = "cd " + quoted(work) + " && " + edstat(kind + in + " -o " + output);
+            EXPECT_EQ(run_status(command, &err), 2) << command;
+            EXPECT_NE(err.find("output"), std::string::npos) << err;
+        }
+        std::string err;
+        EXPECT_EQ(run_status("cd " + quoted(work) + " && " + edstat("q6" + in + " -o ok.tsv --gr " + output), &err), 2)
+            << output;
+        EXPECT_FALSE(fs::exists(work / "ok.tsv")) << "q6 wrote its table before refusing --gr " << output;
+    }
+    std::vector<std::string> left = leftovers(work);
+    for (const std::string& name : leftovers(work / "sub")) left.push_back("sub/" + name);
+    EXPECT_TRUE(left.empty()) << left.front();
+    EXPECT_TRUE(fs::is_directory(work / "sub"));
+    fs::remove_all(work);
+}
+
+TEST_F(Edstat, DashWritesTheTableToStandardOutput) {
+    const fs::path work = dir_ / "stdout", captured = dir_ / "stdout.txt";
+    fs::create_directories(work);
+    ASSERT_EQ(run_status("cd " + quoted(work) + " && " + edstat("vacf " + quoted(dir_ / "a.h5") + " -o - > " +
+                                                                quoted(captured))),
+              0);
+    const std::string text = file_bytes(captured);
+    EXPECT_NE(text.find("\nt\tt_over_tE\tpsi\tpsi_err\t"), std::string::npos) << text.substr(0, 400);
+    EXPECT_TRUE(fs::is_empty(work)) << "'-o -' made a file";
+    ASSERT_EQ(run_status("cd " + quoted(work) + " && " + edstat("q6 " + quoted(dir_ / "a.h5") + " -o q6.tsv --gr - > " +
+                                                                quoted(captured))),
+              0);
+    EXPECT_NE(file_bytes(captured).find("\nr\tg_xz\tg_xy\n"), std::string::npos);
+    EXPECT_TRUE(fs::exists(work / "q6.tsv"));
+    fs::remove_all(work);
+    fs::remove(captured);
+}
+
+TEST_F(Edstat, ASecondWriterOfTheSameOutputExitsFiveNamingIt) {
+    const fs::path output = dir_ / "busy.tsv";
+    std::string err;
+    {
+        const common::OutputLock held(output.string());  // this test process is the first writer
+        EXPECT_EQ(run_status(edstat("vacf " + quoted(dir_ / "a.h5") + " -o " + quoted(output)), &err), 5);
+        EXPECT_NE(err.find("busy.tsv"), std::string::npos) << err;
+        EXPECT_NE(err.find(std::to_string(getpid())), std::string::npos) << "the holder is named: " << err;
+        EXPECT_FALSE(fs::exists(output));
+        EXPECT_FALSE(fs::exists(output.string() + ".partial"));
+    }
+    EXPECT_EQ(run_status(edstat("vacf " + quoted(dir_ / "a.h5") + " -o " + quoted(output))), 0);
+    EXPECT_TRUE(leftovers(dir_).empty());
+    fs::remove(output);
+}
+
+// ---- Damaged or wrong inputs: exit 2, a message naming the file and the problem, nothing written ----
+
+struct BadInput {
+    std::string arguments, must_name, problem;
+};
+
+void expect_refused(const std::vector<BadInput>& cases, const fs::path& dir) {
+    const fs::path table = dir / "refused.tsv";
+    for (const auto& c : cases) {
+        std::string err;
+        EXPECT_EQ(run_status(edstat(c.arguments + " -o " + quoted(table)), &err), 2) << c.arguments << "\n" << err;
+        EXPECT_NE(err.find(c.must_name), std::string::npos) << c.arguments << ": " << err;
+        EXPECT_NE(err.find(c.problem), std::string::npos) << c.arguments << ": " << err;
+        EXPECT_EQ(err.find("_M_range_check"), std::string::npos) << err;
+        EXPECT_FALSE(fs::exists(table)) << c.arguments;
+        EXPECT_TRUE(leftovers(dir).empty()) << c.arguments;
+    }
+}
+
+TEST_F(Edstat, RunFilesWithoutFramesOrWithEmptyDatasetsExitTwo) {
+    const fs::path frameless = dir_ / "frameless.h5", empty_t = dir_ / "empty_temperature.h5",
+                   empty_lag = dir_ / "empty_lag.h5", keyless = dir_ / "keyless.h5";
+    damaged_copy(dir_ / "a.h5", frameless, [](hid_t f) {
+        replace_with_empty(f, "/particles/all/position/value", {0, 108, 3});
+        replace_with_empty(f, "/particles/all/velocity/value", {0, 108, 3});
+        replace_with_empty(f, "/particles/all/box/edges/value", {0, 3, 3});
+    });
+    damaged_copy(dir_ / "a.h5", empty_t, [](hid_t f) { replace_with_empty(f, "/results/production/temperature", {0}); });
+    damaged_copy(dir_ / "a.h5", empty_lag, [](hid_t f) {
+        replace_with_empty(f, "/parameters/counters/max_overlap", {0});
+    });
+    // A config with no state keys at all, stored where edsim stores its canonical config.
+    damaged_copy(dir_ / "a.h5", keyless, [](hid_t f) {
+        ASSERT_GE(H5Ldelete(f, "/parameters/config", H5P_DEFAULT), 0);
+        const common::h5::Handle parameters = common::h5::open_group(f, "/parameters");
+        common::h5::write_string(parameters, "config", "[run]\nseed = 1\n");
+    });
+    std::vector<BadInput> cases;
+    for (const std::string kind : {"vacf", "msd", "summary", "q6"}) {
+        cases.push_back({kind + " " + quoted(frameless), "frameless.h5", "no snapshot frames"});
+        cases.push_back({kind + " " + quoted(keyless), "keyless.h5", "particles"});
+    }
+    for (const std::string kind : {"vacf", "msd", "summary"}) {
+        cases.push_back({kind + " " + quoted(empty_t), "empty_temperature.h5", "/results/production/temperature"});
+        cases.push_back({kind + " " + quoted(empty_lag), "empty_lag.h5", "/parameters/counters/max_overlap"});
+    }
+    expect_refused(cases, dir_);
+    for (const auto& path : {frameless, empty_t, empty_lag, keyless}) fs::remove(path);
+}
+
+TEST_F(Edstat, RunsThatDifferInAnyStateKeyAreNotPooled) {
+    std::vector<BadInput> cases;
+    for (const std::string kind : {"vacf", "msd"}) {
+        cases.push_back({kind + " " + quoted(dir_ / "a.h5") + " " + quoted(dir_ / "tc.h5"), "tc.h5", "tc_time"});
+        cases.push_back({kind + " " + quoted(dir_ / "a.h5") + " " + quoted(dir_ / "hot.h5"), "hot.h5", "temperature"});
+    }
+    // q6 pools snapshots: of one N and one phi only.
+    cases.push_back({"q6 " + quoted(dir_ / "a.h5") + " " + quoted(dir_ / "fluid.h5"), "fluid.h5", "particles"});
+    cases.push_back({"q6 " + quoted(dir_ / "fluid.h5") + " " + quoted(dir_ / "crystal.h5"), "crystal.h5", "packing_fraction"});
+    expect_refused(cases, dir_);
+}
+
+TEST_F(Edstat, TheSameRunGivenTwiceIsRefused) {
+    const fs::path copy = dir_ / "a_copy.h5", link = dir_ / "a_link.h5";
+    fs::copy_file(dir_ / "a.h5", copy, fs::copy_options::overwrite_existing);
+    fs::remove(link);
+    fs::create_hard_link(dir_ / "a.h5", link);
+    std::vector<BadInput> cases;
+    for (const std::string kind : {"vacf", "msd", "summary", "q6"}) {
+        cases.push_back({kind + " " + quoted(dir_ / "a.h5") + " " + quoted(dir_ / "a.h5"), "a.h5", "same run file"});
+        cases.push_back({kind + " " + quoted(dir_ / "a.h5") + " " + quoted(copy), "a_copy.h5", "same run file"});
+        cases.push_back({kind + " " + quoted(dir_ / "b.h5") + " " + quoted(link) + " " + quoted(dir_ / "a.h5"), "a.h5",
+                         "same run file"});
+    }
+    expect_refused(cases, dir_);
+    fs::remove(copy);
+    fs::remove(link);
+}
+
+TEST_F(Edstat, Q6RefusesHdf5FilesThatAreNotRunFiles) {
+    const fs::path foreign = dir_ / "foreign.h5";
+    damaged_copy(dir_ / "fluid.h5", foreign, [](hid_t f) {
+        ASSERT_GE(H5Ldelete(f, "/h5md", H5P_DEFAULT), 0);
+        ASSERT_GE(H5Ldelete(f, "/parameters", H5P_DEFAULT), 0);
+    });
+    expect_refused({{"q6 " + quoted(foreign), "foreign.h5", "not an edsim run file"}}, dir_);
+    fs::remove(foreign);
+}
+
+TEST_F(Edstat, InputPathsThatAreNotRegularFilesAreRefused) {
+    const fs::path fifo = dir_ / "in.fifo", folder = dir_ / "folder.h5";
+    fs::remove(fifo);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0644), 0);
+    fs::create_directories(folder);
+    std::vector<BadInput> cases;
+    for (const std::string kind : {"vacf", "summary", "q6"}) {
+        cases.push_back({kind + " ''", "run file", "empty"});
+        cases.push_back({kind + " " + quoted(dir_ / "missing.h5"), "missing.h5", "cannot read"});
+        cases.push_back({kind + " " + quoted(folder), "folder.h5", "directory"});
+        cases.push_back({kind + " " + quoted(fifo), "in.fifo", "not a regular file"});
+    }
+    cases.push_back({"fit " + quoted(fifo) + " --column psi --auto", "in.fifo", "not a regular file"});
+    cases.push_back({"fit " + quoted(folder) + " --column psi --auto", "folder.h5", "directory"});
+    cases.push_back({"fit '' --column psi --auto", "table", "empty"});
+    expect_refused(cases, dir_);
+    fs::remove(fifo);
+    fs::remove(folder);
+}
+
+TEST_F(Edstat, FitRefusesDamagedTablesNamingTheFileAndLine) {
+    const fs::path vacf = dir_ / "fit_source.tsv";
+    ASSERT_EQ(run_status(edstat("vacf " + quoted(dir_ / "a.h5") + " -o " + quoted(vacf))), 0);
+    const std::string text = file_bytes(vacf);
+    std::vector<std::string> lines;
+    for (std::size_t start = 0, end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+        lines.push_back(text.substr(start, end - start));
+    std::size_t header = 0;
+    while (lines[header][0] == '#') ++header;  // lines[header] is the header row; data from header + 1
+    auto write = [&](const std::string& name, const std::vector<std::string>& content, bool final_newline = true) {
+        std::string joined;
+        for (std::size_t k = 0; k < content.size(); ++k) joined += content[k] + (k + 1 < content.size() || final_newline ? "\n" : "");
+        std::ofstream(dir_ / name, std::ios::binary) << joined;
+        return dir_ / name;
+    };
+    auto edited = [&](std::size_t line, auto change) {
+        std::vector<std::string> copy = lines;
+        change(copy[line]);
+        return copy;
+    };
+    const std::size_t row = header + 5;  // a data row inside the fit window (line row + 1)
+    const std::string line_of_row = "line " + std::to_string(row + 1);
+    const fs::path short_row = write("short_row.tsv", edited(row, [](std::string& l) { l = l.substr(0, l.rfind('\t')); }));
+    const fs::path word = write("word.tsv", edited(row, [](std::string& l) {
+        const std::size_t second = l.find('\t', l.find('\t') + 1);
+        l = l.substr(0, second + 1) + "0.5x" + l.substr(l.find('\t', second + 1));  // psi = "0.5x"
+    }));
+    const fs::path cut = write("cut.tsv", std::vector<std::string>(lines.begin(), lines.begin() + row + 1), false);
+    std::vector<std::string> no_err_column = lines;
+    for (std::size_t k = header; k < no_err_column.size(); ++k) {  // drop the column psi_err (the 4th)
+        std::string& l = no_err_column[k];
+        const std::size_t a = l.find('\t', l.find('\t', l.find('\t') + 1) + 1), b = l.find('\t', a + 1);
+        l = l.substr(0, a) + l.substr(b);
+    }
+    const fs::path missing = write("missing_column.tsv", no_err_column);
+    const fs::path empty = write("empty.tsv", {});
+    const fs::path header_only = write("header_only.tsv", std::vector<std::string>(lines.begin(), lines.begin() + header + 1));
+    const fs::path notes_only = write("notes_only.tsv", std::vector<std::string>(lines.begin(), lines.begin() + header));
+    const std::string fit = " --column psi --model exp --auto";
+    expect_refused({{"fit " + quoted(short_row) + fit, "short_row.tsv", line_of_row},
+                    {"fit " + quoted(word) + fit, "word.tsv", line_of_row},
+                    {"fit " + quoted(cut) + fit, "cut.tsv", line_of_row},
+                    {"fit " + quoted(missing) + fit, "missing_column.tsv", "psi_err"},
+                    {"fit " + quoted(empty) + fit, "empty.tsv", "empty table"},
+                    {"fit " + quoted(header_only) + fit, "header_only.tsv", "empty table"},
+                    {"fit " + quoted(notes_only) + fit, "notes_only.tsv", "empty table"}},
+                   dir_);
+    for (const auto& path : {vacf, short_row, word, cut, missing, empty, header_only, notes_only}) fs::remove(path);
+}
+
+// ---- Tables that tools read by name ----
+
+TEST_F(Edstat, NumpyReadsTheTableByColumnNameAndNumbersAreShortest) {
+    const fs::path table = dir_ / "named.tsv";
+    ASSERT_EQ(run_status(edstat("vacf " + quoted(dir_ / "a.h5") + " -o " + quoted(table))), 0);
+    // genfromtxt(names=True) takes its names from the first line it reads, so the '#' notes are
+    // skipped first; then the header row names the columns.
+    const fs::path out = dir_ / "numpy.txt";
+    const std::string script =
+        "import numpy, sys; p = sys.argv[1]; k = sum(1 for l in open(p) if l.startswith('#')); "
+        "a = numpy.genfromtxt(p, names=True, skip_header=k, delimiter='\\t'); "
+        "print(a['psi'][0], a['t'][1], len(a.dtype.names))";
+    ASSERT_EQ(run_status("/usr/bin/python3 -c \"" + script + "\" " + quoted(table) + " > " + quoted(out)), 0);
+    EXPECT_EQ(file_bytes(out), "1.0 0.025 16\n");
+    // Shortest round-trip numbers: the lag 0.025 is "0.025", never %.17g's "0.025000000000000001".
+    const std::string text = file_bytes(table);
+    EXPECT_NE(text.find("\n0.025\t"), std::string::npos);
+    EXPECT_EQ(text.find("0.025000000000000001"), std::string::npos);
+    // and every number reads back exactly with the analysis' own reader
+    const Rows t = read_table(table);
+    EXPECT_EQ(t.at(1, "t"), 0.025);
+    fs::remove(table);
+    fs::remove(out);
+}
+
+TEST_F(Edstat, VersionNamesTheToolsVersion) {
+    const fs::path out = dir_ / "version.txt";
+    ASSERT_EQ(run_status(edstat("--version > " + quoted(out))), 0);
+    const std::string text = file_bytes(out);
+    EXPECT_EQ(text.rfind("edstat ", 0), 0u) << text;
+    EXPECT_GT(text.size(), std::string("edstat \n").size()) << text;
 }
