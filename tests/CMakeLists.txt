@@ -34,6 +34,12 @@ target_link_libraries(edstat_tests PRIVATE analysis GTest::gtest_main)
 target_compile_definitions(edstat_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
 add_dependencies(edstat_tests edsim edstat)
 gtest_discover_tests(edstat_tests PROPERTIES LABELS pipeline)
+# The fuzzer of damaged run files and tables for edstat (seconds).
+add_executable(edstat_fuzz_tests test_edstat_fuzz.cpp)
+target_link_libraries(edstat_fuzz_tests PRIVATE common GTest::gtest_main)
+target_compile_definitions(edstat_fuzz_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
+add_dependencies(edstat_fuzz_tests edsim edstat)
+gtest_discover_tests(edstat_fuzz_tests PROPERTIES LABELS robustness TIMEOUT 120)
 
 # The study DAG on the ci preset (make, edpreset, edsim, edstat, gnuplot, pandoc together).
 foreach(case incremental parallel methods preset-errors)
