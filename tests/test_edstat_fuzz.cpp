@@ -1,6 +1,6 @@
 // A fuzzer of damaged inputs for `edstat`: one small real run file (made here by edsim in well under
-// a second) is truncated at ten offsets, has groups and datasets deleted (HDF5 C API, H5Ldelete),
-// and is replaced by a foreign HDF5 file, an empty file and a text file; its vacf table is cut and
+// a second) is truncated at ten offsets, has groups and datasets deleted (HDF5 C API, H5Ldelete)
+// or emptied, and is replaced by a foreign HDF5 file, an empty file and a text file; its vacf table is cut and
 // garbled for `edstat fit`. Every variant a subcommand needs must end in exit 2 within 5 s, with a
 // message naming the file, and leave no output, .partial or .lock behind. Label `robustness`.
 #include <gtest/gtest.h>
@@ -87,6 +87,37 @@ const std::vector<std::pair<std::string, std::set<std::string>>> deleted_links =
     {"/particles/all/box/edges/value", every_command},
 };
 
+// Datasets replaced by empty ones of the same rank (a run cut short before its first snapshot,
+// a scalar never written): shapes of the 32-sphere run made below.
+struct Emptied {
+    std::string name;
+    std::vector<hsize_t> dims;
+    std::set<std::string> needed_by;
+};
+const std::vector<Emptied> emptied_datasets = {
+    {"/particles/all/position/value", {0, 32, 3}, every_command},
+    {"/particles/all/velocity/value", {0, 32, 3}, run_readers},
+    {"/particles/all/box/edges/value", {0, 3, 3}, every_command},
+    {"/results/production/temperature", {0}, run_readers},
+    {"/results/production/collision_frequency", {0}, run_readers},
+    {"/parameters/counters/max_overlap", {0}, run_readers},
+    {"/results/vacf/lag", {0}, {"vacf"}},
+    {"/results/msd/lag", {0}, run_readers},
+};
+
+// Replaces the dataset `name` of the file at `path` by an empty one of shape `dims`, of doubles.
+void replace_with_empty(const fs::path& path, const std::string& name, const std::vector<hsize_t>& dims) {
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0) << path;
+    ASSERT_GE(H5Ldelete(file, name.c_str(), H5P_DEFAULT), 0) << name;
+    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+    const hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ASSERT_GE(set, 0) << name;
+    H5Dclose(set);
+    H5Sclose(space);
+    H5Fclose(file);
+}
+
 class EdstatFuzz : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
@@ -101,7 +132,8 @@ protected:
                                  quoted(source_) + " > /dev/null 2>&1";
         ASSERT_EQ(std::system(make.c_str()), 0) << make;
         table_ = dir_ / "source_vacf.tsv";
-        const std::string vacf = edstat_binary() + " vacf " + quoted(source_) + " -o " + quoted(table_) + " 2> /dev/null";
+        // The table is made by this build's edstat whichever edstat is under test: it is input data.
+        const std::string vacf = std::string(EDSTAT_BINARY) + " vacf " + quoted(source_) + " -o " + quoted(table_) + " 2> /dev/null";
         ASSERT_EQ(std::system(vacf.c_str()), 0) << vacf;
         make_variants();
     }
@@ -126,6 +158,14 @@ protected:
             ASSERT_GE(file, 0);
             ASSERT_GE(H5Ldelete(file, link.c_str(), H5P_DEFAULT), 0) << link;
             H5Fclose(file);
+            variants_.push_back({path, needed_by});
+        }
+        for (const auto& [name, dims, needed_by] : emptied_datasets) {
+            std::string file_name = name.substr(1);
+            for (char& c : file_name) c = c == '/' ? '-' : c;
+            const fs::path path = dir_ / ("emptied_" + file_name + ".h5");
+            fs::copy_file(source_, path);
+            ASSERT_NO_FATAL_FAILURE(replace_with_empty(path, name, dims));
             variants_.push_back({path, needed_by});
         }
         variants_.push_back({foreign_hdf5(dir_ / "foreign.h5"), every_command});
