@@ -19,8 +19,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+fs::path suite_dir;  // the suite's own temporary directory (mkdtemp), where stderr is captured too
+
 int run_status(const std::string& command, std::string* err = nullptr) {
-    const fs::path err_file = fs::temp_directory_path() / ("edstat_test_stderr_" + std::to_string(getpid()) + ".txt");
+    const fs::path err_file = suite_dir / "stderr.txt";
     const int raw = std::system((command + " 2> " + err_file.string()).c_str());
     if (err) {
         std::ifstream in(err_file);
@@ -49,9 +51,10 @@ class Edstat : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
         // One directory per test process: CTest runs the tests of this suite in parallel processes.
-        dir_ = fs::temp_directory_path() / ("edstat_tests_" + std::to_string(getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
+        std::string pattern = (fs::temp_directory_path() / "edstat_tests_XXXXXX").string();
+        ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+        dir_ = pattern;
+        suite_dir = dir_;
         // Two seeds of one elastic state point at rest, and one run without correlators.
         // For the summary: a melted fluid of 500 and a superheated FCC crystal of 500.
         for (const auto& [name, seed, correlator] : {std::tuple{"a", 1, "multitau"}, std::tuple{"b", 2, "multitau"},
