@@ -1,11 +1,13 @@
 # Shared by every figure script, which sets `stem = ARG1` (the output path without extension) and
 # then loads this file (a loaded file does not see the caller's arguments).
-# Columns are found by name in the table's "# columns:" header line, never by position.
+# Columns are found by name in the table's header row (the first line after the '#' notes), never
+# by position; `set datafile columnheaders` makes every plot skip that row.
+set datafile columnheaders
 
 # col(file, name): the 1-based column number of `name`; field(file, name): its value in the first row.
-awk_find = "/^# columns:/ { gsub(/\\[[^]]*\\]/, \"\"); for (i = 3; i <= NF; i++) if ($i == n) k = i - 2 }"
-col(f, name) = int(system(sprintf("awk -v n='%s' '%s END { print k + 0 }' '%s'", name, awk_find, f)))
-field(f, name) = real(system(sprintf("awk -v n='%s' '%s !/^#/ && k { print $k; exit }' '%s'", name, awk_find, f)))
+awk_find = "!/^#/ && !rows++ { for (i = 1; i <= NF; i++) if ($i == n) k = i; next }"
+col(f, name) = int(system(sprintf("awk -F'\t' -v n='%s' '%s END { print k + 0 }' '%s'", name, awk_find, f)))
+field(f, name) = real(system(sprintf("awk -F'\t' -v n='%s' '%s !/^#/ && k { print $k; exit }' '%s'", name, awk_find, f)))
 # phi(file): the packing fraction from the table's "# state point:" line, as the legend shows it.
 phi(f) = system(sprintf("awk -F'phi = ' '/^# state point:/ { split($2, a, \",\"); printf \"%%.2f\", a[1]; exit }' '%s'", f))
 # The run name from the file name: tables/vacf-sheared-050.tsv -> sheared-050.

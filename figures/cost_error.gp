@@ -4,12 +4,14 @@
 stem = ARG1
 load 'figures/common.gp'
 table = ARGV[2]
+# The plots read awk's output, which has no header row (the table's own is skipped by `rows++`).
+set datafile nocolumnheaders
 # the size and length ladders only (the correlator comparison is a table in the report)
-quantities = system(sprintf("awk -F'\\t' '!/^#/ && $2 !~ /^correlators/ { print $6 }' '%s' | awk '!seen[$0]++' | tr '\\n' ' '", table))
-sizes = system(sprintf("awk -F'\\t' '!/^#/ { print $3 }' '%s' | sort -n -u | tr '\\n' ' '", table))
+quantities = system(sprintf("awk -F'\\t' '!/^#/ && rows++ && $2 !~ /^correlators/ { print $6 }' '%s' | awk '!seen[$0]++' | tr '\\n' ' '", table))
+sizes = system(sprintf("awk -F'\\t' '!/^#/ && rows++ { print $3 }' '%s' | sort -n -u | tr '\\n' ' '", table))
 nq = words(quantities)
 # rows of one quantity and one N: cpu_s, error, distance
-rows(q, n) = sprintf("< awk -F'\\t' '!/^#/ && $2 !~ /^correlators/ && $6 == \"%s\" && $3 == \"%s\" { print $5, $8, $9 }' '%s'", q, n, table)
+rows(q, n) = sprintf("< awk -F'\\t' '!/^#/ && rows++ && $2 !~ /^correlators/ && $6 == \"%s\" && $3 == \"%s\" { print $5, $8, $9 }' '%s'", q, n, table)
 set logscale xy
 set format x '10^{%L}'
 set format y '10^{%L}'

@@ -15,7 +15,7 @@ set key bottom left
 set title 'Sheared inelastic spheres, e = 0.9 (open symbols: {/Symbol y} < 0; points > 2 errors from 0)'
 # Guide lines through the first run's psi where it first falls below 0.1 (the start of its tail).
 first = ARGV[2]
-anchor = system(sprintf("awk -v x=%d -v p=%d '!/^#/ && $p < 0.1 { print $x, $p; exit }' '%s'", col(first, 'shear_strain'), col(first, 'psi'), first))
+anchor = system(sprintf("awk -F'\t' -v x=%d -v p=%d '!/^#/ && rows++ && $p < 0.1 { print $x, $p; exit }' '%s'", col(first, 'shear_strain'), col(first, 'psi'), first))
 g0 = real(word(anchor, 1))
 a0 = real(word(anchor, 2))
 guide(g, slope) = g >= g0 && g <= g0 * 30 ? a0 * (g / g0) ** (-slope) : NaN

@@ -7,7 +7,7 @@ table = ARGV[2]
 verdicts = "steady clustered ordered collapse overlap failed banded"
 colours = "#15803d #c2410c #7e22ce #b91c1c #000000 #525252 #0369a1"
 points = "7 5 9 11 13 3 15"
-tc_max = real(system(sprintf("awk -v k=%d '!/^#/ && $k > m { m = $k } END { print m + 0 }' '%s'", col(table, 'tc_time'), table)))
+tc_max = real(system(sprintf("awk -F'\t' -v k=%d '!/^#/ && rows++ && $k + 0 > m + 0 { m = $k } END { print m + 0 }' '%s'", col(table, 'tc_time'), table)))
 c_e = col(table, 'restitution'); c_phi = col(table, 'packing_fraction'); c_tc = col(table, 'tc_time'); c_code = col(table, 'code')
 set terminal pdfcairo size 7.5in,3.4in
 set output stem . '.pdf'

@@ -94,7 +94,8 @@ def main():
              '# one row per run and quantity: value, statistical error (jackknife over blocks; nan where the table '
              'has none), distance to the reference named in the last column',
              '# cpu_s: wall-clock seconds of the run on one core (timing.tsv): not reproducible, not hashed',
-             '# columns: run case N[1] production[1] cpu_s[s] quantity value error distance reference']
+             '# columns: run case N[1] production[1] cpu_s[s] quantity value error distance reference',
+             '\t'.join(['run', 'case', 'N', 'production', 'cpu_s', 'quantity', 'value', 'error', 'distance', 'reference'])]
     for r in rows:
         lines.append('\t'.join(str(c) if isinstance(c, (str, int)) else repr(float(c)) for c in r))
     out = tables / 'cost_error.tsv'

@@ -63,7 +63,10 @@ def main():
              '# code: index of the verdict in that list; T_over_shear2, Q6, max_overlap of completed runs (nan otherwise)',
              '# columns: run restitution[1] packing_fraction[1] tc_time[tau] code[1] verdict T_over_shear2[m d^2] '
              'Q6[1] density_contrast[1] density_contrast_random[1] profile_deviation[d/tau] '
-             'profile_deviation_random[d/tau] max_overlap[d]']
+             'profile_deviation_random[d/tau] max_overlap[d]',
+             '\t'.join(['run', 'restitution', 'packing_fraction', 'tc_time', 'code', 'verdict', 'T_over_shear2', 'Q6',
+                        'density_contrast', 'density_contrast_random', 'profile_deviation', 'profile_deviation_random',
+                        'max_overlap'])]
     for run in sorted(runs):
         config = tomllib.loads((directory / 'configs' / f'{run}.toml').read_text())
         outcome = (directory / 'outcomes' / f'{run}.txt').read_text().splitlines()

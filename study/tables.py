@@ -1,24 +1,27 @@
 #!/usr/bin/python3
 """Reading edstat tables and printing numbers for the report: the one reader of tables in study/."""
 import math
-import re
 from pathlib import Path
 
 
 class Table:
-    """An edstat table: '#' notes, a '# columns:' line, then tab-separated rows."""
+    """A table of edstat or of study/: '#' notes (the units in '# columns:'), one header row of
+    column names, then tab-separated rows."""
 
     def __init__(self, path):
         self.path = Path(path)
-        self.notes, self.rows = [], []
+        self.notes, self.rows, self.names = [], [], None
         for line in self.path.read_text().splitlines():
-            if line.startswith('# columns:'):
-                # names with optional [unit]; a unit may hold spaces, as in Pxx[m/(d tau^2)]
-                self.names = re.findall(r'([^\s\[]+)(?:\[[^\]]*\])?', line[len('# columns:'):])
-            elif line.startswith('#'):
+            if line.startswith('#'):
                 self.notes.append(line[2:])
-            elif line.strip():
+            elif not line.strip():
+                continue
+            elif self.names is None:
+                self.names = line.split('\t')
+            else:
                 self.rows.append([self.parse(v) for v in line.split('\t')])
+        if self.names is None:
+            raise SystemExit(f'{self.path}: no header row of column names (a table from an older edstat?)')
 
     @staticmethod
     def parse(text):
