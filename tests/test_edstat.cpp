@@ -593,3 +593,16 @@ TEST_F(Edstat, VersionNamesTheToolsVersion) {
     EXPECT_EQ(text.rfind("edstat ", 0), 0u) << text;
     EXPECT_GT(text.size(), std::string("edstat \n").size()) << text;
 }
+
+TEST_F(Edstat, AWriteThatFailsExitsFourAndLeavesNothing) {
+    // A file-size limit of 1 KiB (with SIGXFSZ ignored, so the write fails with EFBIG instead of
+    // killing the process) makes the table's write fail, as a full disk would.
+    const fs::path output = dir_ / "too_big.tsv";
+    std::string err;
+    const std::string command = "/bin/bash -c \"trap '' XFSZ; ulimit -f 1; " +
+                                edstat("vacf " + quoted(dir_ / "a.h5") + " -o " + quoted(output)) + "\"";
+    EXPECT_EQ(run_status(command, &err), 4) << err;
+    EXPECT_NE(err.find("too_big.tsv"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(output));
+    EXPECT_TRUE(leftovers(dir_).empty());
+}
