@@ -37,7 +37,10 @@ struct Outcome {
 // Runs edsim with `arguments` (no shell: empty strings and odd bytes pass as they are), stdout and
 // stderr to `err`; `file_limit` > 0 sets RLIMIT_FSIZE in the child (ulimit -f).
 pid_t spawn(const std::vector<std::string>& arguments, const fs::path& err, rlim_t file_limit = 0) {
-    std::vector<std::string> words = {EDSIM_BINARY};
+    // EDSIM_UNDER_TEST runs the suite against another binary (say, an older edsim, to count
+    // what it got wrong); by default the one this build made.
+    const char* other = std::getenv("EDSIM_UNDER_TEST");
+    std::vector<std::string> words = {other != nullptr && *other != '\0' ? other : EDSIM_BINARY};
     words.insert(words.end(), arguments.begin(), arguments.end());
     const pid_t pid = fork();
     if (pid == 0) {
