@@ -1,33 +1,43 @@
-// edpreset: expands a study preset (study/presets/<name>.toml) into one edsim config per run and a
-// make fragment that tells the Makefile which runs exist and which runs each figure reads.
+// edpreset's expansion: a study preset (study/presets/<name>.toml) becomes one edsim config per run
+// and a make fragment that tells the Makefile which runs exist and which runs each figure reads.
 //
 // A preset is TOML: `[defaults]` holds config sections shared by every run, `[runs.<name>]` the
 // settings in which a run differs, `[figures]` the runs each figure reads, `[fits]` the windows of
 // the fits of psi's tail, `[sweeps]` grids of runs, `report = false` for a preset whose results
-// another preset's report shows, and `base` optionally
-// names a preset (relative to this one) that this one is laid over, key by key. A run's config is
-// the defaults with the run's settings laid over them. Configs are rewritten only when their text
-// changes, so make reruns exactly the runs whose parameters changed.
+// another preset's report shows, and `base` optionally names a preset (relative to this one) that
+// this one is laid over, key by key. A run's config is the defaults with the run's settings laid
+// over them. Everything is checked before anything is written; every string that reaches the
+// make fragment is held to a safe alphabet (make_fragment.hpp).
+#include "preset.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <regex>
 #include <sstream>
-#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
+
+#include "make_fragment.hpp"
+#include "output_file.hpp"
+#include "preset_error.hpp"
+
+namespace preset {
 
 namespace {
 
-struct PresetError : std::runtime_error {
-    using std::runtime_error::runtime_error;
+namespace fs = std::filesystem;
+
+// One run before its config is made: its name, its settings, and where it came from ("[runs]" or
+// "sweep NAME"), for the message about a run defined twice.
+struct ListedRun {
+    std::string name;
+    toml::table settings;
+    std::string source;
 };
 
 // Lays `over` onto `base`: tables merge key by key, any other value replaces.
@@ -40,32 +50,15 @@ void overlay(toml::table& base, const toml::table& over) {
     }
 }
 
-std::string read_file(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
-
-// Writes `text` to `path` through a temporary file, and not at all when the file already holds it,
-// so that its modification time says when its content last changed.
-void write_if_changed(const std::filesystem::path& path, const std::string& text) {
-    if (std::filesystem::exists(path) && read_file(path) == text) return;
-    const std::filesystem::path partial = path.string() + ".partial";
-    {
-        std::ofstream out(partial, std::ios::binary);
-        out << text;
-        if (!out) throw PresetError("cannot write " + partial.string());
-    }
-    std::filesystem::rename(partial, path);
-}
-
-// Run and figure names become file and make-variable names: keep them to a safe alphabet.
-void check_name(const std::string& what, const std::string& name, const std::string& preset) {
-    static const std::regex safe("[A-Za-z0-9][A-Za-z0-9_.-]*");
-    if (!std::regex_match(name, safe))
-        throw PresetError(preset + ": " + what + " name '" + name +
-                          "' must be letters, digits, '_', '.' or '-', starting with a letter or digit");
+// A config section or key name as edsim's config reads it: a bare TOML key. Anything else (a
+// quoted key holding '=', '.', a line break) would change what the config says.
+void check_config_key(const std::string& where, const std::string& key) {
+    const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+    });
+    if (!bare)
+        throw PresetError(where + ": config key '" + printable(key) +
+                          "' is refused: it may hold only letters, digits, '_' and '-'");
 }
 
 // One scalar in TOML: floats in their shortest round-trip form (0.2, not 0.20000000000000001),
@@ -104,22 +97,39 @@ std::string config_text(const toml::table& config, const std::string& where) {
     std::ostringstream text;
     for (const auto& [section, body] : config) {
         const std::string name(section.str());
+        check_config_key(where, name);
         if (!body.is_table()) throw PresetError(where + ": '" + name + "' must be a config section such as [system]");
         text << "\n[" << name << "]\n";
-        for (const auto& [key, value] : *body.as_table())
-            text << key.str() << " = " << scalar_text(value, where + ": " + name + "." + std::string(key.str())) << "\n";
+        for (const auto& [key, value] : *body.as_table()) {
+            const std::string here = where + ": " + name + "." + std::string(key.str());
+            check_config_key(here, std::string(key.str()));
+            text << key.str() << " = " << scalar_text(value, here) << "\n";
+        }
     }
     return text.str();
+}
+
+// Refuses any key of `table` not in `allowed`, naming it and the allowed ones.
+void check_keys(const toml::table& table, const std::vector<std::string>& allowed, const std::string& where) {
+    for (const auto& [key, value] : table) {
+        if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
+        std::string list;
+        for (const auto& name : allowed) list += (list.empty() ? "" : ", ") + name;
+        throw PresetError(where + ": unknown key '" + printable(std::string(key.str())) + "' (allowed: " + list + ")");
+    }
 }
 
 // One grid of a sweep: every combination of the values of `vary` (label -> {key = "section.name",
 // values}) laid over `settings`, in label order; each run is named <sweep>-<label><value>-...
 std::vector<std::pair<std::string, toml::table>> expand_grid(const std::string& sweep, const toml::table& vary,
-                                                             const toml::table& settings, const std::string& where) {
+                                                             const toml::table& settings, const std::string& where,
+                                                             const std::string& file) {
     if (vary.empty()) throw PresetError(where + " must name at least one key to vary");
     std::vector<std::pair<std::string, toml::table>> runs{{sweep, settings}};
     for (const auto& [label, spec] : vary) {
         const std::string here = where + "." + std::string(label.str());
+        require_safe_name(file, here, "sweep label", std::string(label.str()));
+        if (spec.as_table()) check_keys(*spec.as_table(), {"key", "values"}, here);
         const auto key = spec.as_table() ? (*spec.as_table())["key"].value<std::string>() : std::nullopt;
         const toml::array* values = spec.as_table() ? (*spec.as_table())["values"].as_array() : nullptr;
         const auto dot = key ? key->find('.') : std::string::npos;
@@ -128,10 +138,12 @@ std::vector<std::pair<std::string, toml::table>> expand_grid(const std::string& 
         std::vector<std::pair<std::string, toml::table>> grown;
         for (const auto& [run, base] : runs)
             for (const auto& v : *values) {
+                const std::string value_name = name_text(v, here);
+                require_safe_name(file, here + ".values", "value (it becomes part of a run name)", value_name);
                 toml::table next = base;
                 if (!next[key->substr(0, dot)].is_table()) next.insert_or_assign(key->substr(0, dot), toml::table{});
                 next[key->substr(0, dot)].as_table()->insert_or_assign(key->substr(dot + 1), v);
-                grown.emplace_back(run + "-" + std::string(label.str()) + name_text(v, here), std::move(next));
+                grown.emplace_back(run + "-" + std::string(label.str()) + value_name, std::move(next));
             }
         runs = std::move(grown);
     }
@@ -147,13 +159,12 @@ std::vector<std::pair<std::string, toml::table>> expand_sweep(const std::string&
     const std::string where = preset + ": sweeps." + sweep;
     const toml::table* table = node.as_table();
     if (!table) throw PresetError(where + " must be a table with settings, vary, outcomes and ladder");
-    for (const auto& [key, value] : *table)
-        if (key != "settings" && key != "vary" && key != "outcomes" && key != "ladder")
-            throw PresetError(where + ": unknown key '" + std::string(key.str()) +
-                              "' (allowed: settings, vary, outcomes, ladder)");
+    check_keys(*table, {"settings", "vary", "outcomes", "ladder"}, where);
     for (const char* flag : {"outcomes", "ladder"})
         if (table->contains(flag) && !(*table)[flag].is_boolean())
             throw PresetError(where + "." + flag + " must be true or false");
+    if (table->contains("settings") && !(*table)["settings"].is_table())
+        throw PresetError(where + ".settings must be a table of config sections");
     const toml::table no_settings;
     const toml::table* settings = (*table)["settings"].as_table();
     std::vector<const toml::table*> grids;
@@ -168,7 +179,7 @@ std::vector<std::pair<std::string, toml::table>> expand_sweep(const std::string&
     for (std::size_t g = 0; g < grids.size(); ++g) {
         std::string here = where + ".vary";
         if (grids.size() > 1) here.append("[").append(std::to_string(g)).append("]");
-        for (auto& run : expand_grid(sweep, *grids[g], settings ? *settings : no_settings, here)) {
+        for (auto& run : expand_grid(sweep, *grids[g], settings ? *settings : no_settings, here, preset)) {
             for (const auto& earlier : runs)
                 if (earlier.first == run.first) throw PresetError(here + " repeats run " + run.first);
             runs.push_back(std::move(run));
@@ -177,14 +188,19 @@ std::vector<std::pair<std::string, toml::table>> expand_sweep(const std::string&
     return runs;
 }
 
-std::string join(const std::vector<std::string>& words) {
-    std::string out;
-    for (const auto& w : words) out += (out.empty() ? "" : " ") + w;
-    return out;
+// Refuses a preset file that is missing, a directory, a device node or unreadable, naming who
+// asked for it (the command line, or the preset whose `base` names it).
+void check_preset_file(const fs::path& path, const std::string& named_by) {
+    std::error_code error;
+    if (!fs::exists(path, error)) throw PresetError(path.string() + ": no such preset file" + named_by);
+    try {
+        common::check_input_file(path.string(), "preset");
+    } catch (const common::BadPath& e) {
+        throw PresetError(e.what() + named_by);
+    }
 }
 
-toml::table parse(const std::filesystem::path& path) {
-    if (!std::filesystem::exists(path)) throw PresetError(path.string() + ": no such preset file");
+toml::table parse(const fs::path& path) {
     try {
         return toml::parse_file(path.string());
     } catch (const toml::parse_error& e) {
@@ -194,146 +210,174 @@ toml::table parse(const std::filesystem::path& path) {
     }
 }
 
+// The top-level keys of a preset file, each of the TOML type it must have.
+void check_preset_keys(const toml::table& doc, const std::string& file) {
+    check_keys(doc, {"base", "description", "report", "defaults", "runs", "sweeps", "figures", "fits"}, file);
+    if (doc.contains("base") && !doc["base"].is_string()) throw PresetError(file + ": base must be a file name");
+    if (doc.contains("description") && !doc["description"].is_string())
+        throw PresetError(file + ": description must be a string");
+    if (doc.contains("report") && !doc["report"].is_boolean())
+        throw PresetError(file + ": report must be true or false (whether the preset makes its own report)");
+    for (const char* section : {"defaults", "runs", "sweeps", "figures", "fits"})
+        if (doc.contains(section) && !doc[section].is_table())
+            throw PresetError(file + ": " + section + " must be a table ([" + section + "])");
+}
+
 // Reads a preset and, recursively, the presets it is based on; `sources` collects every file read.
-toml::table load(const std::filesystem::path& path, std::vector<std::string>& sources) {
+toml::table load(const fs::path& path, std::vector<std::string>& sources, const std::string& named_by) {
     if (sources.size() > 8) throw PresetError(path.string() + ": presets based on each other in a loop");
+    check_preset_file(path, named_by);
     sources.push_back(path.string());
     toml::table doc = parse(path);
-    for (const auto& [key, value] : doc)
-        if (key != "base" && key != "description" && key != "defaults" && key != "runs" && key != "figures" &&
-            key != "fits" && key != "sweeps" && key != "report")
-            throw PresetError(path.string() + ": unknown key '" + std::string(key.str()) +
-                              "' (allowed: base, description, report, defaults, runs, sweeps, figures, fits)");
+    check_preset_keys(doc, path.string());
     const auto base = doc["base"].value<std::string>();
-    if (doc.contains("base") && !base) throw PresetError(path.string() + ": base must be a file name");
     if (!base) return doc;
-    toml::table merged = load(path.parent_path() / *base, sources);
+    require_safe_relative_path(path.string(), "base", *base);
+    toml::table merged = load(path.parent_path() / *base, sources, " (named by base in " + path.string() + ")");
     doc.erase("base");
     overlay(merged, doc);
     return merged;
 }
 
-int expand(const std::filesystem::path& preset_path, const std::filesystem::path& out_dir) {
-    const std::string preset = preset_path.string();
-    const std::string name = preset_path.stem().string();
-    std::vector<std::string> sources;
-    const toml::table doc = load(preset_path, sources);
-    const toml::table empty;
-    const toml::table* defaults = doc["defaults"].as_table();
-    const toml::table* runs = doc["runs"].as_table();
-    const toml::table* figures = doc["figures"].as_table();
-    if ((!runs || runs->empty()) && !doc["sweeps"].is_table())
-        throw PresetError(preset + ": [runs] or [sweeps] must list at least one run");
+// Every run as (name, settings, source): the [runs] tables, then the expanded sweeps. A name given
+// twice is refused, naming both of its sources.
+void add_run(std::vector<ListedRun>& listed, ListedRun run, const std::string& preset) {
+    for (const ListedRun& earlier : listed)
+        if (earlier.name == run.name)
+            throw PresetError(preset + ": run " + run.name + " comes from " + earlier.source +
+                              (earlier.source == run.source ? " twice" : " and from " + run.source) +
+                              "; every run needs a name of its own");
+    listed.push_back(std::move(run));
+}
 
-    std::filesystem::create_directories(out_dir / "configs");
-    // Every run as (name, its settings): the [runs] tables, then the expanded sweeps.
-    std::vector<std::pair<std::string, toml::table>> listed;
-    for (const auto& [key, value] : runs ? *runs : empty) {
-        const std::string run(key.str());
-        if (!value.is_table()) throw PresetError(preset + ": runs." + run + " must be a table of config sections");
-        listed.emplace_back(run, *value.as_table());
-    }
+// The parts of the make fragment and the ladder list that the sweeps add.
+struct SweepLists {
     std::vector<std::string> outcome_runs, ladder_runs;
-    std::map<std::string, std::vector<std::string>> sweep_runs;
-    std::ostringstream ladders;  // run <tab> ladder (its sweep), for the cost-error table
-    ladders << "# the cost-error ladders of preset " << name << ", written by edpreset: run, ladder\n";
-    if (const toml::table* sweeps = doc["sweeps"].as_table())
-        for (const auto& [key, value] : *sweeps) {
-            const std::string sweep(key.str());
-            check_name("sweep", sweep, preset);
-            const auto members = expand_sweep(sweep, value, preset);
-            const bool outcomes = (*value.as_table())["outcomes"].value_or(false);
-            const bool ladder = (*value.as_table())["ladder"].value_or(false);
-            for (const auto& [run, settings] : members) {
-                sweep_runs[sweep].push_back(run);
-                if (outcomes) outcome_runs.push_back(run);
-                if (ladder) {
-                    ladder_runs.push_back(run);
-                    ladders << run << "\t" << sweep << "\n";
-                }
-                listed.emplace_back(run, settings);
+    std::map<std::string, std::vector<std::string>> members;  // sweep -> its runs
+    std::string ladders;  // run <tab> ladder (its sweep), for the cost-error table
+};
+
+SweepLists list_sweeps(const toml::table* sweeps, std::vector<ListedRun>& listed, const std::string& preset) {
+    SweepLists lists;
+    if (!sweeps) return lists;
+    for (const auto& [key, value] : *sweeps) {
+        const std::string sweep(key.str());
+        require_safe_name(preset, "sweeps", "sweep name", sweep);
+        const auto members = expand_sweep(sweep, value, preset);
+        const bool outcomes = (*value.as_table())["outcomes"].value_or(false);
+        const bool ladder = (*value.as_table())["ladder"].value_or(false);
+        for (const auto& [run, settings] : members) {
+            require_safe_name(preset, "sweeps." + sweep, "run name", run);
+            lists.members[sweep].push_back(run);
+            if (outcomes) lists.outcome_runs.push_back(run);
+            if (ladder) {
+                lists.ladder_runs.push_back(run);
+                lists.ladders += run + "\t" + sweep + "\n";
             }
+            add_run(listed, {run, settings, "sweep " + sweep}, preset);
         }
-    std::vector<std::string> run_names, sheared;
-    for (const auto& [run, settings] : listed) {
-        check_name("run", run, preset);
-        toml::table config = defaults ? *defaults : empty;
-        overlay(config, settings);
-        std::ostringstream text;
-        text << "# run " << run << " of preset " << name << ", written by edpreset; edit the preset, not this file\n"
-             << config_text(config, preset + ": runs." + run);
-        write_if_changed(out_dir / "configs" / (run + ".toml"), text.str());
-        run_names.push_back(run);
-        if (config["dynamics"]["shear_rate"].value_or(0.0) > 0.0) sheared.push_back(run);
     }
+    return lists;
+}
 
-    std::ostringstream mk;
-    mk << "# Generated from " << preset << " by edpreset; edit the preset, not this file.\n"
-       << "PRESET_SOURCES := " << join(sources) << "\n"
-       << "PRESET_RUNS := " << join(run_names) << "\n"
-       << "PRESET_SHEARED := " << join(sheared) << "\n"
-       << "PRESET_OUTCOME_RUNS := " << join(outcome_runs) << "\n"
-       << "PRESET_LADDER_RUNS := " << join(ladder_runs) << "\n"
-       << "PRESET_REPORT := " << (doc["report"].value_or(true) ? "yes" : "") << "\n";
-    if (doc.contains("report") && !doc["report"].is_boolean())
-        throw PresetError(preset + ": report must be true or false (whether the preset makes its own report)");
-    for (const auto& [sweep, members] : sweep_runs) mk << "PRESET_SWEEP_" << sweep << " := " << join(members) << "\n";
+// The figures' lines of the make fragment; returns the figure names.
+std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figures,
+                                     const std::vector<std::string>& run_names, const std::string& preset) {
     std::vector<std::string> figure_names;
-    if (figures)
-        for (const auto& [key, value] : *figures) {
-            const std::string figure(key.str());
-            check_name("figure", figure, preset);
-            const toml::array* list = value.as_array();
-            if (!list || list->empty())
-                throw PresetError(preset + ": figures." + figure + " must be a non-empty list of run names");
-            std::vector<std::string> members;
-            for (const auto& item : *list) {
-                const auto run = item.value<std::string>();
-                if (!run || std::find(run_names.begin(), run_names.end(), *run) == run_names.end())
-                    throw PresetError(preset + ": figures." + figure + " names a run that [runs] does not define" +
-                                      (run ? " ('" + *run + "')" : std::string()));
-                members.push_back(*run);
-            }
-            mk << "PRESET_FIGURE_" << figure << " := " << join(members) << "\n";
-            figure_names.push_back(figure);
+    if (!figures) return figure_names;
+    for (const auto& [key, value] : *figures) {
+        const std::string figure(key.str());
+        require_safe_name(preset, "figures", "figure name", figure);
+        const toml::array* list = value.as_array();
+        if (!list || list->empty())
+            throw PresetError(preset + ": figures." + figure + " must be a non-empty list of run names");
+        std::vector<std::string> members;
+        for (const auto& item : *list) {
+            const auto run = item.value<std::string>();
+            if (run) require_safe_name(preset, "figures." + figure, "run name", *run);
+            if (!run || std::find(run_names.begin(), run_names.end(), *run) == run_names.end())
+                throw PresetError(preset + ": figures." + figure + " names a run that [runs] does not define" +
+                                  (run ? " ('" + *run + "')" : std::string()));
+            members.push_back(*run);
         }
-    mk << "PRESET_FIGURES := " << join(figure_names) << "\n";
+        mk.assign("PRESET_FIGURE_" + figure, members);
+        figure_names.push_back(figure);
+    }
+    return figure_names;
+}
 
-    // The fit windows: the tail of the elastic |psi| (t in tau) and where the sheared psi's tail begins.
-    const toml::table* fits = doc["fits"].as_table();
+// The fit windows: the tail of the elastic |psi| (t in tau) and where the sheared psi's tail begins.
+void add_fits(MakeFragment& mk, const toml::table* fits, const std::string& preset) {
     const toml::table no_fits;
     for (const auto& [key, value] : fits ? *fits : no_fits)
         if (key != "elastic_tail" && key != "sheared_tail_below")
-            throw PresetError(preset + ": fits." + std::string(key.str()) +
+            throw PresetError(preset + ": fits." + printable(std::string(key.str())) +
                               " is not a fit setting (allowed: elastic_tail, sheared_tail_below)");
     const toml::array* tail = fits ? (*fits)["elastic_tail"].as_array() : nullptr;
     const auto t1 = tail && tail->size() == 2 ? (*tail)[0].value<double>() : std::nullopt;
     const auto t2 = tail && tail->size() == 2 ? (*tail)[1].value<double>() : std::nullopt;
-    if (!t1 || !t2 || !(*t1 > 0 && *t2 > *t1))
+    if (!t1 || !t2 || !(*t1 > 0 && *t2 > *t1 && std::isfinite(*t2)))
         throw PresetError(preset + ": fits.elastic_tail must be [t1, t2] with 0 < t1 < t2 (in tau)");
     const auto below = fits ? (*fits)["sheared_tail_below"].value<double>() : std::nullopt;
     if (!below || !(*below > 0 && *below < 1))
         throw PresetError(preset + ": fits.sheared_tail_below must be a number in (0, 1)");
-    mk << "PRESET_ELASTIC_TAIL := " << scalar_text(toml::value<double>(*t1), "t1") << ":"
-       << scalar_text(toml::value<double>(*t2), "t2") << "\n"
-       << "PRESET_SHEARED_TAIL_BELOW := " << scalar_text(toml::value<double>(*below), "below") << "\n";
-    write_if_changed(out_dir / "ladders.tsv", ladders.str());
-    write_if_changed(out_dir / "preset.mk", mk.str());
-    return 0;
+    mk.assign_range("PRESET_ELASTIC_TAIL", scalar_text(toml::value<double>(*t1), "t1"),
+                    scalar_text(toml::value<double>(*t2), "t2"));
+    mk.assign("PRESET_SHEARED_TAIL_BELOW", scalar_text(toml::value<double>(*below), "below"));
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-    if (argc != 3) {
-        std::fprintf(stderr, "usage: edpreset PRESET.toml OUTDIR\n"
-                             "writes OUTDIR/configs/<run>.toml (only where changed) and OUTDIR/preset.mk\n");
-        return 2;
+std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
+    const std::string preset = preset_path.string();
+    require_safe_path(preset, "the preset's path", "path (it goes into the make fragment)", preset);
+    const std::string name = preset_path.stem().string();
+    std::vector<std::string> sources;
+    const toml::table doc = load(preset_path, sources, "");
+    const toml::table empty;
+    const toml::table* defaults = doc["defaults"].as_table();
+    const toml::table* runs = doc["runs"].as_table();
+    if ((!runs || runs->empty()) && !doc["sweeps"].is_table())
+        throw PresetError(preset + ": [runs] or [sweeps] must list at least one run");
+
+    std::vector<ListedRun> listed;
+    for (const auto& [key, value] : runs ? *runs : empty) {
+        const std::string run(key.str());
+        require_safe_name(preset, "runs", "run name", run);
+        if (!value.is_table()) throw PresetError(preset + ": runs." + run + " must be a table of config sections");
+        add_run(listed, {run, *value.as_table(), "[runs]"}, preset);
     }
-    try {
-        return expand(argv[1], argv[2]);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "edpreset: error: %s\n", e.what());
-        return 2;
+    const SweepLists sweeps = list_sweeps(doc["sweeps"].as_table(), listed, preset);
+
+    std::vector<OutputFile> files;
+    std::vector<std::string> run_names, sheared;
+    for (const ListedRun& run : listed) {
+        toml::table config = defaults ? *defaults : empty;
+        overlay(config, run.settings);
+        files.push_back({fs::path("configs") / (run.name + ".toml"),
+                         "# run " + run.name + " of preset " + name +
+                             ", written by edpreset; edit the preset, not this file\n" +
+                             config_text(config, preset + ": runs." + run.name)});
+        run_names.push_back(run.name);
+        if (config["dynamics"]["shear_rate"].value_or(0.0) > 0.0) sheared.push_back(run.name);
     }
+
+    MakeFragment mk;
+    mk.comment("Generated from " + preset + " by edpreset; edit the preset, not this file.");
+    mk.assign("PRESET_SOURCES", sources);
+    mk.assign("PRESET_RUNS", run_names);
+    mk.assign("PRESET_SHEARED", sheared);
+    mk.assign("PRESET_OUTCOME_RUNS", sweeps.outcome_runs);
+    mk.assign("PRESET_LADDER_RUNS", sweeps.ladder_runs);
+    mk.assign("PRESET_REPORT", doc["report"].value_or(true) ? "yes" : "");
+    for (const auto& [sweep, members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, members);
+    mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), run_names, preset));
+    add_fits(mk, doc["fits"].as_table(), preset);
+
+    files.push_back({"ladders.tsv", "# the cost-error ladders of preset " + name +
+                                        ", written by edpreset: run, ladder\n" + sweeps.ladders});
+    files.push_back({"preset.mk", mk.text()});
+    return files;
 }
+
+}  // namespace preset
