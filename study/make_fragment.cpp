@@ -1,5 +1,6 @@
 #include "make_fragment.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "preset_error.hpp"
@@ -9,6 +10,7 @@ namespace preset {
 namespace {
 
 constexpr const char* name_alphabet = "letters, digits and . _ + - (starting with a letter or a digit)";
+constexpr const char* part_alphabet = "letters, digits and . _ + -";
 constexpr const char* path_alphabet = "letters, digits and . _ + - /";
 
 bool is_letter_or_digit(char c) {
@@ -80,6 +82,12 @@ std::string printable(const std::string& text) {
 void require_safe_name(const std::string& file, const std::string& key, const std::string& what,
                        const std::string& value) {
     if (!is_safe_name(value)) refuse(file, key, what, value, name_alphabet);
+}
+
+void require_name_chars(const std::string& file, const std::string& key, const std::string& what,
+                        const std::string& value) {
+    if (value.empty() || !std::all_of(value.begin(), value.end(), is_name_char))
+        refuse(file, key, what, value, part_alphabet);
 }
 
 void require_safe_path(const std::string& file, const std::string& key, const std::string& what,

@@ -25,6 +25,9 @@ std::string printable(const std::string& text);
 // `what` names the role of the value ("run name", "base").
 void require_safe_name(const std::string& file, const std::string& key, const std::string& what,
                        const std::string& value);
+// A part of a name (a sweep's label, a value in a run name): a name's characters, any first one.
+void require_name_chars(const std::string& file, const std::string& key, const std::string& what,
+                        const std::string& value);
 void require_safe_path(const std::string& file, const std::string& key, const std::string& what,
                        const std::string& value);
 // A path written in a preset (base): safe characters, relative, and without a component that is

@@ -128,7 +128,7 @@ std::vector<std::pair<std::string, toml::table>> expand_grid(const std::string& 
     std::vector<std::pair<std::string, toml::table>> runs{{sweep, settings}};
     for (const auto& [label, spec] : vary) {
         const std::string here = where + "." + std::string(label.str());
-        require_safe_name(file, here, "sweep label", std::string(label.str()));
+        require_name_chars(file, here, "sweep label", std::string(label.str()));
         if (spec.as_table()) check_keys(*spec.as_table(), {"key", "values"}, here);
         const auto key = spec.as_table() ? (*spec.as_table())["key"].value<std::string>() : std::nullopt;
         const toml::array* values = spec.as_table() ? (*spec.as_table())["values"].as_array() : nullptr;
@@ -139,7 +139,7 @@ std::vector<std::pair<std::string, toml::table>> expand_grid(const std::string& 
         for (const auto& [run, base] : runs)
             for (const auto& v : *values) {
                 const std::string value_name = name_text(v, here);
-                require_safe_name(file, here + ".values", "value (it becomes part of a run name)", value_name);
+                require_name_chars(file, here + ".values", "value (it becomes part of a run name)", value_name);
                 toml::table next = base;
                 if (!next[key->substr(0, dot)].is_table()) next.insert_or_assign(key->substr(0, dot), toml::table{});
                 next[key->substr(0, dot)].as_table()->insert_or_assign(key->substr(dot + 1), v);
@@ -239,14 +239,13 @@ toml::table load(const fs::path& path, std::vector<std::string>& sources, const 
     return merged;
 }
 
-// Every run as (name, settings, source): the [runs] tables, then the expanded sweeps. A name given
-// twice is refused, naming both of its sources.
+// Adds a run to the list of every run ([runs] first, then the sweeps), refusing a name already
+// listed and naming both of its sources (a sweep's own repeats are refused by expand_sweep).
 void add_run(std::vector<ListedRun>& listed, ListedRun run, const std::string& preset) {
     for (const ListedRun& earlier : listed)
         if (earlier.name == run.name)
-            throw PresetError(preset + ": run " + run.name + " comes from " + earlier.source +
-                              (earlier.source == run.source ? " twice" : " and from " + run.source) +
-                              "; every run needs a name of its own");
+            throw PresetError(preset + ": run " + run.name + " comes from " + earlier.source + " and from " +
+                              run.source + "; every run needs a name of its own");
     listed.push_back(std::move(run));
 }
 

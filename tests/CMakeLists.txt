@@ -35,6 +35,14 @@ target_compile_definitions(edstat_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsi
 add_dependencies(edstat_tests edsim edstat)
 gtest_discover_tests(edstat_tests PROPERTIES LABELS pipeline)
 
+# edpreset against hostile and mistaken presets: the binary run as make runs it.
+add_executable(preset_cli_tests test_preset_cli.cpp)
+target_link_libraries(preset_cli_tests PRIVATE tools_version GTest::gtest_main)
+target_compile_definitions(preset_cli_tests PRIVATE EDPRESET_BINARY="$<TARGET_FILE:edpreset>"
+  SOURCE_DIR="${CMAKE_SOURCE_DIR}" BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(preset_cli_tests edpreset)
+gtest_discover_tests(preset_cli_tests TEST_PREFIX preset. PROPERTIES LABELS robustness)
+
 # The study DAG on the ci preset (make, edpreset, edsim, edstat, gnuplot, pandoc together).
 foreach(case incremental parallel methods preset-errors)
   add_test(NAME study_${case}
