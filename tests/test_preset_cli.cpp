@@ -39,8 +39,8 @@ std::string read_text(const fs::path& path) {
     return text.str();
 }
 
-// The payloads: make and shell syntax a preset string must never carry into preset.mk. MARK is
-// replaced by a marker file in the test's folder, which must never appear.
+// The payloads: make and shell syntax a preset string must never carry into preset.mk (edpreset
+// itself runs nothing, so MARK here is only a word; MakeNeverRunsThePayload watches a marker).
 const std::vector<std::string>& payloads() {
     static const std::vector<std::string> list = {
         "$(shell touch MARK)", "x$(shell touch MARK)", "`touch MARK`", "a;touch MARK", "a\n$(shell touch MARK)",
@@ -49,10 +49,12 @@ const std::vector<std::string>& payloads() {
     return list;
 }
 
-// Names that are harmless inside a longer run name, but not as a whole name (or base path).
+// Names that are harmless inside a longer run name, but not as a whole name (or base path:
+// ".toml" and ".hidden.toml" are fine file names).
 bool refused_in(const std::string& payload, const std::string& field) {
     if (payload == "-a") return field != "label" && field != "value";
     if (payload == ".hidden") return field != "label" && field != "value" && field != "base";
+    if (payload.empty()) return field != "base";
     return true;
 }
 
@@ -134,6 +136,14 @@ protected:
         return outcome;
     }
 
+    // Writes a valid preset named `payload`.toml (where a file can bear that name) and returns
+    // that name, the value of a hostile base.
+    std::string write_base(const std::string& payload) {
+        const std::string name = payload + ".toml";
+        if (name.find('/') == std::string::npos) write(name, preset_text("", ""));
+        return name;
+    }
+
     Outcome edpreset(const std::vector<std::string>& arguments) { return run_program(EDPRESET_BINARY, arguments); }
     Outcome edpreset(const fs::path& preset, const fs::path& out) { return edpreset({preset.string(), out.string()}); }
 
@@ -162,17 +172,14 @@ TEST_F(Preset, ValidPresetWritesConfigsFragmentAndLadders) {
 }
 
 // Every field that reaches preset.mk, with every payload: exit 2, the key named, nothing written.
+// A base named by a payload exists, so that only the name can be at fault.
 TEST_F(Preset, HostileStringInAnyMakeFieldIsRefused) {
-    write("good.toml", preset_text("", ""));
     int tried = 0;
     for (const auto& [field, key] : field_keys)
-        for (std::string payload : payloads()) {
+        for (const std::string& payload : payloads()) {
             if (!refused_in(payload, field)) continue;
-            const std::string mark = (dir_ / "marker").string();
-            if (const std::size_t at = payload.find("MARK"); at != std::string::npos) payload.replace(at, 4, mark);
-            const fs::path preset = write("evil.toml", preset_text(field, field == "base" ? payload + ".toml" : payload));
-            expect_refused(preset, {"evil.toml", key}, field + " = " + payload);
-            EXPECT_FALSE(fs::exists(mark)) << field << " = " << payload << " ran its payload";
+            const std::string value = field == "base" ? write_base(payload) : payload;
+            expect_refused(write("evil.toml", preset_text(field, value)), {"evil.toml", key}, field + " = " + payload);
             ++tried;
         }
     RecordProperty("hostile_inputs", tried);
@@ -188,19 +195,21 @@ TEST_F(Preset, HostilePresetPathIsRefused) {
 }
 
 // The make case: `make` on a hostile preset (which runs edpreset and then reads the fragment)
-// fails, and the payload never runs.
+// fails, and the payload never runs. The payload names the marker through a make variable, so
+// that a base file of that name can exist (as in the exploit: base = "$(shell id>PWNED).toml").
 TEST_F(Preset, MakeNeverRunsThePayload) {
-    write("good.toml", preset_text("", ""));
     const std::string mark = (dir_ / "marker").string();
     for (const auto& [field, key] : field_keys)
-        for (const std::string& payload : {"$(shell touch " + mark + ")", "x$$(shell touch " + mark + ")",
-                                          "a\n$(shell touch " + mark + ")", "`touch " + mark + "`"}) {
-            const fs::path preset = write("evil.toml", preset_text(field, field == "base" ? payload + ".toml" : payload));
+        for (const std::string& payload : {std::string("$(shell touch $(MARK))"), std::string("x$$(shell touch $(MARK))"),
+                                           std::string("a\n$(shell touch $(MARK))"), std::string("`touch $(MARK)`")}) {
+            const std::string value = field == "base" ? write_base(payload) : payload;
+            const fs::path preset = write("evil.toml", preset_text(field, value));
             const fs::path out = dir_ / "out";
             fs::remove_all(out);
             const Outcome o = run_program("make", {"-C", SOURCE_DIR, "--no-print-directory", "SKIP_BUILD=1",
                                                    "BUILD=" BUILD_DIR, "OUT=" + out.string(), "PRESET=evil",
-                                                   "PRESET_FILE=" + preset.string(), (out / "evil/preset.mk").string()});
+                                                   "PRESET_FILE=" + preset.string(), "MARK=" + mark,
+                                                   (out / "evil/preset.mk").string()});
             EXPECT_NE(o.status, 0) << field << " = " << payload << ": make accepted the preset";
             EXPECT_FALSE(fs::exists(mark)) << field << " = " << payload << ": make ran the payload\n" << o.err;
             fs::remove(mark);
