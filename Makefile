@@ -120,12 +120,15 @@ $(P)/ladders.tsv: | $(P)/preset.mk
 # ---------------------------------------------------------------- runs
 
 # An interrupted run resumes from its checkpoint; a finished one appears only when complete. A
-# checkpoint older than edsim was written by another build, which cannot resume it bit for bit:
-# it is removed (with a message) and the run starts over.
+# checkpoint older than edsim was written by another build, and one older than its config was
+# made from an earlier config (edpreset rewrites a config only when its text changes): edsim
+# cannot resume either, so it is removed (with a message) and the run starts over.
 $(P)/runs/%.h5: $(P)/configs/%.toml $(EDSIM)
 	@mkdir -p $(@D)
 	@if [ -e $@.checkpoint ] && ! [ $@.checkpoint -nt $(EDSIM) ]; then \
 	  echo "$@.checkpoint: older than $(EDSIM), which cannot resume it; starting the run over"; rm -f $@.checkpoint; fi
+	@if [ -e $@.checkpoint ] && ! [ $@.checkpoint -nt $< ]; then \
+	  echo "$@.checkpoint: older than $<, so made from an earlier config, which edsim cannot resume; starting the run over"; rm -f $@.checkpoint; fi
 	$(LAUNCH) $(EDSIM) run $< -o $@ $$([ -e $@.checkpoint ] && echo --resume)
 
 # A run whose failure is a result: its outcome file holds the exit status and edsim's error

@@ -49,3 +49,7 @@ foreach(case incremental parallel methods preset-errors)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${case})
   set_tests_properties(study_${case} PROPERTIES LABELS pipeline TIMEOUT 600)
 endforeach()
+# A checkpoint made from an earlier config is dropped by the Makefile's run rule, not resumed.
+add_test(NAME study_checkpoint-config
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} checkpoint-config)
+set_tests_properties(study_checkpoint-config PROPERTIES LABELS robustness TIMEOUT 300)

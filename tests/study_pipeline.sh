@@ -10,6 +10,9 @@
 #   report with its sections: a collapsing state point is recorded as a collapse, the TC model
 #   lets it run, and the report shows the sections instead of saying they were not built.
 # CASE preset-errors: a bad preset is refused with exit status 2 and a message naming the key.
+# CASE checkpoint-config: an interrupted run resumes from its checkpoint while its config stays
+#   the same; once the preset changes the run's config, make removes the checkpoint (with a
+#   message) and runs it afresh instead of failing on a checkpoint of another config.
 set -euo pipefail
 src=$1
 build=$2
@@ -169,6 +172,40 @@ n = { key = \"system.particles\", values = [108, 256] }
 [[sweeps.s.vary]]
 n = { key = \"system.particles\", values = [108] }
 $good_fits"
+  ;;
+checkpoint-config)
+  mkdir -p "$work/presets"
+  cp "$src/study/presets/ci.toml" "$src/study/presets/paper.toml" "$work/presets/"
+  preset="$work/presets/ci.toml"
+  run="$work/out/ci/runs/sheared-050.h5"
+  # A long run with frequent checkpoints, interrupted (SIGTERM to its own pid) once it has one.
+  cp "$src/study/presets/ci.toml" "$work/presets/ci-long.toml"
+  printf '\n[runs.sheared-050.run]\nproduction = 1e7\ncheckpoint_interval = 20.0\n' >> "$work/presets/ci-long.toml"
+  cp "$work/presets/ci-long.toml" "$preset"
+  "$build/study/edpreset" "$preset" "$work/out/ci" || fail "edpreset on the long preset"
+  mkdir -p "$work/out/ci/runs"
+  "$build/engine/edsim" run "$work/out/ci/configs/sheared-050.toml" -o "$run" 2> "$work/edsim.log" &
+  pid=$!
+  for _ in $(seq 600); do [ -e "$run.checkpoint" ] && break; sleep 0.1; done
+  kill -TERM "$pid"
+  status=0; wait "$pid" || status=$?
+  [ "$status" = 130 ] || { cat "$work/edsim.log"; fail "the interrupted run gave status $status, not 130"; }
+  [ -e "$run.checkpoint" ] || fail "the interrupted run left no checkpoint"
+
+  # The config unchanged: the checkpoint is kept and resumed (LAUNCH=echo shows the command only).
+  study "$work/out" PRESET_FILE="$preset" LAUNCH=echo "$run" > "$work/same.log" 2>&1 || { cat "$work/same.log"; fail "make with the same config"; }
+  grep -q 'starting the run over' "$work/same.log" && { cat "$work/same.log"; fail "a checkpoint of the same config was removed"; }
+  grep -q -- '^[^ ]*edsim run .* --resume$' "$work/same.log" || { cat "$work/same.log"; fail "the run did not resume from its checkpoint"; }
+  [ -e "$run.checkpoint" ] || fail "the checkpoint of an unchanged config is gone"
+
+  # The preset changes the run's config: the old checkpoint goes, the run starts over and completes.
+  sleep 1
+  cp "$src/study/presets/ci.toml" "$preset"
+  study "$work/out" PRESET_FILE="$preset" "$run" > "$work/changed.log" 2>&1 || { cat "$work/changed.log"; fail "make after the config changed"; }
+  [ "$(grep -c "sheared-050.h5.checkpoint: older than .*configs/sheared-050.toml" "$work/changed.log")" = 1 ] ||
+    { cat "$work/changed.log"; fail "no one-line message about the checkpoint of another config"; }
+  [ -e "$run" ] || fail "the run file is missing"
+  [ ! -e "$run.checkpoint" ] || fail "the checkpoint of the earlier config is still there"
   ;;
 *) fail "unknown case $case" ;;
 esac
