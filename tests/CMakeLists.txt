@@ -42,6 +42,14 @@ target_compile_definitions(edstat_fuzz_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE
 add_dependencies(edstat_fuzz_tests edsim edstat)
 gtest_discover_tests(edstat_fuzz_tests PROPERTIES LABELS robustness TIMEOUT 120)
 
+# edpreset against hostile and mistaken presets: the binary run as make runs it.
+add_executable(preset_cli_tests test_preset_cli.cpp)
+target_link_libraries(preset_cli_tests PRIVATE tools_version GTest::gtest_main)
+target_compile_definitions(preset_cli_tests PRIVATE EDPRESET_BINARY="$<TARGET_FILE:edpreset>"
+  SOURCE_DIR="${CMAKE_SOURCE_DIR}" BUILD_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(preset_cli_tests edpreset)
+gtest_discover_tests(preset_cli_tests TEST_PREFIX preset. PROPERTIES LABELS robustness)
+
 # The study DAG on the ci preset (make, edpreset, edsim, edstat, gnuplot, pandoc together).
 foreach(case incremental parallel methods preset-errors)
   add_test(NAME study_${case}
@@ -55,3 +63,8 @@ target_link_libraries(edsim_robustness_tests PRIVATE engine GTest::gtest_main)
 target_compile_definitions(edsim_robustness_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>")
 add_dependencies(edsim_robustness_tests edsim)
 gtest_discover_tests(edsim_robustness_tests PROPERTIES LABELS robustness)
+
+# A checkpoint made from an earlier config is dropped by the Makefile's run rule, not resumed.
+add_test(NAME study_checkpoint-config
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} checkpoint-config)
+set_tests_properties(study_checkpoint-config PROPERTIES LABELS robustness TIMEOUT 300)
