@@ -59,9 +59,19 @@ pid_t spawn(const std::vector<std::string>& arguments, const fs::path& err, rlim
     return pid;
 }
 
-Outcome wait_for(pid_t pid, const fs::path& err, std::chrono::steady_clock::time_point started) {
+// Waits for our child `pid`; one still running after `limit` seconds (an edsim that loops) is
+// killed (by its pid: it is ours) and reported as status 128 + SIGKILL.
+Outcome wait_for(pid_t pid, const fs::path& err, std::chrono::steady_clock::time_point started,
+                 double limit = 60.0) {
     int raw = 0;
-    waitpid(pid, &raw, 0);
+    while (waitpid(pid, &raw, WNOHANG) == 0) {
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() > limit) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &raw, 0);
+            break;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
     Outcome o;
     o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
@@ -91,10 +101,10 @@ protected:
         return path(name).string();
     }
 
-    Outcome edsim(const std::vector<std::string>& arguments, rlim_t file_limit = 0) {
+    Outcome edsim(const std::vector<std::string>& arguments, rlim_t file_limit = 0, double limit = 60.0) {
         const auto started = std::chrono::steady_clock::now();
         const fs::path err = path("stderr.txt");
-        return wait_for(spawn(arguments, err, file_limit), err, started);
+        return wait_for(spawn(arguments, err, file_limit), err, started, limit);
     }
 
     // Names in `folder` other than the ones listed.
@@ -254,6 +264,7 @@ std::vector<Variant> bad_configs() {
 TEST_F(EdsimRobustness, TheConfigFuzzerIsRefusedNamingTheKeyWithNothingWritten) {
     const std::vector<Variant> variants = bad_configs();
     ASSERT_GE(variants.size(), 200u);
+    std::printf("the fuzzer tries %zu bad configs\n", variants.size());
     int index = 0;
     for (const Variant& v : variants) {
         SCOPED_TRACE("variant " + std::to_string(index) + ":\n" + v.text);
@@ -261,7 +272,7 @@ TEST_F(EdsimRobustness, TheConfigFuzzerIsRefusedNamingTheKeyWithNothingWritten) 
         fs::create_directories(folder);
         const std::string config = (folder / "c.toml").string();
         std::ofstream(config, std::ios::binary) << v.text;
-        const Outcome o = edsim({"run", config, "-o", (folder / "r.h5").string()});
+        const Outcome o = edsim({"run", config, "-o", (folder / "r.h5").string()}, 0, 10.0);
         EXPECT_EQ(o.status, 2) << o.error;
         EXPECT_NE(o.error.find(v.named), std::string::npos) << o.error;
         EXPECT_LT(o.seconds, 5.0);
