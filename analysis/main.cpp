@@ -138,6 +138,7 @@ int fail(int status, const char* message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    common::ignore_file_size_signal();
     CLI::App app{"edstat: tables of psi(t), MSD and run summaries from edsim run files"};
     app.set_version_flag("--version", "edstat " + common::tools_version());
     app.require_subcommand(1);

@@ -73,6 +73,10 @@ void write_file_atomically(const std::string& path, std::string_view bytes);
 // The same for a file made of several pieces, written in order without joining them in memory.
 void write_file_atomically(const std::string& path, const std::vector<std::string_view>& pieces);
 
+// Past a file-size limit (ulimit -f) a write should fail with EFBIG, reported as exit 4, rather
+// than kill the process with SIGXFSZ in the middle of a file: every command calls this first.
+void ignore_file_size_signal();
+
 // "the disk is full" for ENOSPC and the like, else strerror: the reason a write failed.
 std::string describe_write_error(int error_number);
 

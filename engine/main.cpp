@@ -117,9 +117,7 @@ int run_command(const RunRequest& request) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    // Past a file-size limit (ulimit -f) a write should fail with EFBIG, which is reported, rather
-    // than kill the process with SIGXFSZ in the middle of a file.
-    std::signal(SIGXFSZ, SIG_IGN);
+    common::ignore_file_size_signal();
     CLI::App app{"edsim: event-driven simulation of smooth inelastic hard spheres under Lees-Edwards shear"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "edsim " + edmd::engine_version());

@@ -39,6 +39,7 @@ int expand_and_write(const std::string& preset_path, const std::string& out_dir)
 }  // namespace
 
 int main(int argc, char** argv) {
+    common::ignore_file_size_signal();
     CLI::App app{"edpreset: expands a study preset into run configs (OUTDIR/configs/<run>.toml, rewritten only "
                  "where changed), OUTDIR/ladders.tsv and the make fragment OUTDIR/preset.mk"};
     app.set_version_flag("--version", "edpreset " + common::tools_version());

@@ -595,11 +595,11 @@ TEST_F(Edstat, VersionNamesTheToolsVersion) {
 }
 
 TEST_F(Edstat, AWriteThatFailsExitsFourAndLeavesNothing) {
-    // A file-size limit of 1 KiB (with SIGXFSZ ignored, so the write fails with EFBIG instead of
-    // killing the process) makes the table's write fail, as a full disk would.
+    // A file-size limit of 1 KiB makes the table's write fail, as a full disk would; edstat
+    // ignores SIGXFSZ itself, so the write fails with EFBIG instead of killing the process.
     const fs::path output = dir_ / "too_big.tsv";
     std::string err;
-    const std::string command = "/bin/bash -c \"trap '' XFSZ; ulimit -f 1; " +
+    const std::string command = "/bin/bash -c \"ulimit -f 1; " +
                                 edstat("vacf " + quoted(dir_ / "a.h5") + " -o " + quoted(output)) + "\"";
     EXPECT_EQ(run_status(command, &err), 4) << err;
     EXPECT_NE(err.find("too_big.tsv"), std::string::npos) << err;
