@@ -7,6 +7,7 @@
 #   make rehash PRESET=…     rewrite that manifest after a deliberate change of results
 #   make all LAUNCH='srun -n1'   prefix every simulation (results do not depend on it)
 #   make bench               engine throughput (not part of `make check`)
+#   make mutants             mutation testing: does the suite catch each planted bug?
 #
 # Every target is a file that depends on what it is made from: a run on its config and the engine
 # binary, a table on its runs and the analysis binary, a figure on its tables and script, the report
@@ -30,7 +31,7 @@ EDPRESET := $(BUILD)/study/edpreset
 P := $(OUT)/$(PRESET)
 MANIFEST := figures/data-$(PRESET).sha256
 
-.PHONY: all study deps build check test bench-engine bench-shell bench-checkpoint bench clean verify rehash ci-study FORCE
+.PHONY: all study deps build check test bench-engine bench-shell bench-checkpoint bench mutants clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
 # `make all` runs the study on every core unless the caller chose the parallelism with -j. The
@@ -90,6 +91,11 @@ bench-checkpoint: build
 
 bench: bench-engine bench-shell bench-checkpoint
 
+# Mutation testing (not part of make check): each mutant of tests/mutants/mutants.toml planted
+# alone in a copy under $(BUILD)/mutants, rebuilt and tested; a survivor is a hole in the suite.
+mutants: build
+	$(PYTHON) tests/mutants/run.py --work $(BUILD)/mutants
+
 clean:
 	rm -rf $(BUILD)
 
@@ -101,7 +107,7 @@ $(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # Goals that need no preset do not read (or make) the fragment.
-NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell bench-checkpoint clean ci-study
+NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell bench-checkpoint mutants clean ci-study
 ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.
