@@ -68,3 +68,7 @@ gtest_discover_tests(edsim_robustness_tests PROPERTIES LABELS robustness)
 add_test(NAME study_checkpoint-config
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_pipeline.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} checkpoint-config)
 set_tests_properties(study_checkpoint-config PROPERTIES LABELS robustness TIMEOUT 300)
+
+# The version outside a git checkout: a hash of the sources, which changes with them.
+add_test(NAME version_outside_git COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_version_outside_git.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(version_outside_git PROPERTIES LABELS robustness)
