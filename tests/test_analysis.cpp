@@ -5,6 +5,7 @@
 #include <gsl/gsl_rng.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "blocks.hpp"
 #include "fit.hpp"
@@ -50,11 +51,60 @@ double mean_squared_error_bar(int seeds, int trials) {
 
 }  // namespace
 
-TEST(Analysis, JackknifeErrorOfBlockMeansMatchesTheKnownVariance) {
-    // 10 blocks of variance 0.09: the error of their mean is 0.3/√10. Over 4000 trials the mean of
-    // the squared error bars has a relative scatter of √(2/9/4000) ≈ 0.7 %: 10 % is 14 σ of room.
-    const double mean_square = mean_squared_error_bar(1, 4000);
-    EXPECT_NEAR(std::sqrt(mean_square), 0.3 / std::sqrt(10.0), 0.1 * 0.3 / std::sqrt(10.0));
+namespace {
+
+// `blocks` blocks of unequal size, as the multiple-tau correlator gives at long lags: block b
+// holds w_b = round(100 (1 + b / (blocks - 1))) origins (100 to 200), each origin an independent
+// value of variance sigma0², so the block mean is N(mu, sigma0² / w_b) and the pooled mean
+// Σ sum / Σ w has the variance sigma0² / Σ w exactly. Returns the mean over `trials` of the
+// squared jackknife error, divided by that known variance.
+double jackknife_variance_ratio(int blocks, int trials, unsigned long seed) {
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, seed);
+    const double mu = 2.0, sigma0 = 3.0;
+    std::vector<std::int64_t> weights;
+    double total = 0.0;
+    for (int b = 0; b < blocks; ++b) {
+        weights.push_back(std::llround(100.0 * (1.0 + static_cast<double>(b) / (blocks - 1))));
+        total += static_cast<double>(weights.back());
+    }
+    double sum = 0.0;
+    for (int t = 0; t < trials; ++t) {
+        analysis::RunData run;
+        run.path = "synthetic.h5";
+        run.state.particles = 1;
+        run.msd.components = 3;
+        run.msd.lag = {1.0};
+        run.msd.lag_steps = {1};
+        run.msd.blocks = blocks;
+        for (int b = 0; b < blocks; ++b) {
+            const double w = static_cast<double>(weights[b]);
+            const double mean = mu + gsl_ran_gaussian(rng, sigma0 / std::sqrt(w));
+            run.msd.sum.insert(run.msd.sum.end(), {w * mean, w * mean, w * mean});
+            run.msd.origins.push_back(weights[b]);
+        }
+        const analysis::Estimate e = analysis::Jackknife(analysis::pool({run}, false))
+                                         .estimate([](const std::vector<double>& m) { return m[0]; });
+        sum += e.error * e.error;
+    }
+    gsl_rng_free(rng);
+    return sum / trials / (sigma0 * sigma0 / total);
+}
+
+}  // namespace
+
+// The jackknife variance of the pooled mean against the known variance, with unequal blocks.
+// Where the 2 % comes from: (1) the delete-one jackknife of a weighted mean is not exactly
+// unbiased when the weights differ; for these weights its expectation is, computed exactly as the
+// quadratic form it is in the block means, 1.0055 (n = 10) and 1.0010 (n = 40) times the true
+// variance. (2) 20000 trials: the mean of the squared error bars scatters by √(2/(n−1)/20000),
+// 0.33 % at n = 10 and 0.16 % at n = 40. So 2 % allows (2 − 0.55)/0.33 = 4.4 standard errors at
+// n = 10 and 12 at n = 40 (a false alarm below 1e-5). A variance scaled by n/(n−1) instead of
+// (n−1)/n is (n/(n−1))² too large: +23 % at n = 10, +5.2 % at n = 40 (20 standard errors past the
+// limit), so either block count catches it.
+TEST(Analysis, JackknifeVarianceOfUnequalBlocksMatchesTheKnownVarianceWithinTwoPercent) {
+    EXPECT_NEAR(jackknife_variance_ratio(10, 20000, 17), 1.0, 0.02) << "n = 10 blocks";
+    EXPECT_NEAR(jackknife_variance_ratio(40, 20000, 18), 1.0, 0.02) << "n = 40 blocks";
 }
 
 TEST(Analysis, PoolingTwoSeedsHalvesTheVariance) {
@@ -172,37 +222,97 @@ INSTANTIATE_TEST_SUITE_P(Models, FitCoverage,
                                            std::tuple{std::string("exp"), std::vector<double>{1.0, 0.7}, 1},
                                            std::tuple{std::string("stretched"), std::vector<double>{1.0, 0.7, 0.8}, 2}));
 
-TEST(Fit, AkaikePrefersTheTrueModelOnCleanData) {
-    std::vector<double> t, power, decay, sigma;
-    for (int i = 0; i < 30; ++i) {
-        t.push_back(0.2 * std::pow(10.0, i / 29.0 * 1.3));
-        power.push_back(std::pow(t.back(), -2.5));
-        decay.push_back(std::exp(-t.back() / 0.7));
+TEST(Fit, AkaikeWeighsTheFitAgainstTheParameterCountOnNoisyData) {
+    // 400 noisy copies (5 % relative noise, the errors the fit is given) of an exponential decay
+    // and of a power law, 30 points over t = 0.2 .. 4.
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 29);
+    std::vector<double> t;
+    for (int i = 0; i < 30; ++i) t.push_back(0.2 * std::pow(10.0, i / 29.0 * 1.3));
+    const int trials = 400;
+    int exp_over_power = 0, power_over_exp = 0, exp_over_stretched = 0;
+    for (int trial = 0; trial < trials; ++trial) {
+        std::vector<double> decay, power, sd, sp;
+        for (const double x : t) {
+            sd.push_back(0.05 * std::exp(-x / 0.7));
+            decay.push_back(std::exp(-x / 0.7) + gsl_ran_gaussian(rng, sd.back()));
+            sp.push_back(0.05 * std::pow(x, -2.5));
+            power.push_back(std::pow(x, -2.5) + gsl_ran_gaussian(rng, sp.back()));
+        }
+        const double aic_exp = analysis::fit_model("exp", t, decay, sd, 0, 10).aic();
+        if (aic_exp < analysis::fit_model("power", t, decay, sd, 0, 10).aic()) ++exp_over_power;
+        if (aic_exp < analysis::fit_model("stretched", t, decay, sd, 0, 10).aic()) ++exp_over_stretched;
+        if (analysis::fit_model("power", t, power, sp, 0, 10).aic() < analysis::fit_model("exp", t, power, sp, 0, 10).aic())
+            ++power_over_exp;
     }
-    for (const double p : power) sigma.push_back(0.01 * p);
-    EXPECT_LT(analysis::fit_model("power", t, power, sigma, 0, 10).aic(),
-              analysis::fit_model("exp", t, power, sigma, 0, 10).aic());
-    sigma.clear();
-    for (const double d : decay) sigma.push_back(0.01 * d);
-    EXPECT_LT(analysis::fit_model("exp", t, decay, sigma, 0, 10).aic(),
-              analysis::fit_model("power", t, decay, sigma, 0, 10).aic());
+    gsl_rng_free(rng);
+    // The wrong family misses by χ² in the thousands at this noise: the true one wins every time.
+    EXPECT_EQ(exp_over_power, trials);
+    EXPECT_EQ(power_over_exp, trials);
+    // The stretched exponential holds the exponential (β = 1), so its χ² is lower by Δχ², which
+    // for data from the exponential follows χ² with 1 degree of freedom (Wilks). AIC charges 2 for
+    // the extra parameter, so it keeps the exponential with probability P(χ²₁ < 2) = 0.843; the
+    // binomial error over 400 trials is 0.018, and [0.77, 0.91] is ±3.8 of it (two-sided 1.4e-4).
+    // An AIC without its penalty would never keep the exponential; one with a penalty of 1 per
+    // parameter would keep it with probability P(χ²₁ < 1) = 0.68.
+    const double kept = static_cast<double>(exp_over_stretched) / trials;
+    EXPECT_GT(kept, 0.77);
+    EXPECT_LT(kept, 0.91);
 }
 
 TEST(Fit, AWindowWithoutEnoughPointsIsRefused) {
     EXPECT_THROW(analysis::fit_model("power", {1, 2, 3}, {1, 0.5, 0.3}, {0.1, 0.1, 0.1}, 5, 9), analysis::InputError);
 }
 
-TEST(Order, PlanarQ6IsOneForATriangularSlab) {
-    // A triangular patch of spacing 1.05 in the x–z plane at y = 10, far from the box edges.
+namespace {
+
+// A k × k patch of a planar lattice of spacing 1.05 with the basis vectors (1, 0) and `second`
+// (in units of the spacing), rotated by `angle` about the slab normal and placed around `centre`
+// in the plane (u, v) = (x, z) for "xz" or (x, y) for "xy"; the slab coordinate is `depth`.
+std::vector<analysis::Point> planar_patch(int k, double second_u, double second_v, double angle, const std::string& plane,
+                                          double depth) {
     std::vector<analysis::Point> points;
-    for (int row = 0; row < 12; ++row)
-        for (int col = 0; col < 12; ++col)
-            points.push_back({5.0 + 1.05 * (col + 0.5 * row), 10.0, 5.0 + 1.05 * std::sqrt(0.75) * row});
-    const analysis::PlanarOrder o = analysis::planar_q6(points, {40.0, 0.0}, "xz", 10.0);
-    EXPECT_GT(o.bonds, 300);
-    EXPECT_NEAR(o.q6, 1.0, 1e-12);
-    // A slab that misses the patch has no bonds.
-    EXPECT_EQ(analysis::planar_q6(points, {40.0, 0.0}, "xz", 20.0).bonds, 0);
+    const double c = std::cos(angle), s = std::sin(angle), a = 1.05, centre = 20.0;
+    for (int row = 0; row < k; ++row)
+        for (int col = 0; col < k; ++col) {
+            const double u0 = a * (col + second_u * row), v0 = a * second_v * row;
+            const double u = centre + c * u0 - s * v0, v = centre + s * u0 + c * v0;
+            points.push_back(plane == "xz" ? analysis::Point{u, depth, v} : analysis::Point{u, v, depth});
+        }
+    return points;
+}
+
+}  // namespace
+
+TEST(Order, PlanarQ6IsOneForARotatedTriangularSlab) {
+    // A triangular patch turned by 0.3 rad in its plane: every bond angle is 0.3 + kπ/3, so
+    // Σ e^{6iθ} = bonds · e^{1.8 i} and q6 = |Σ|/bonds = 1 to round-off, while the real part
+    // alone would give cos 1.8 = −0.23. In both planes, the shear plane in a sheared box (the
+    // patch sits far from the y faces, so the offset never enters a bond).
+    for (const std::string plane : {"xz", "xy"}) {
+        const std::vector<analysis::Point> points = planar_patch(12, 0.5, std::sqrt(0.75), 0.3, plane, 10.0);
+        const analysis::PlanarOrder o = analysis::planar_q6(points, {40.0, plane == "xy" ? 7.3 : 0.0}, plane, 10.0);
+        // 12 × 12 sites: 12·11 bonds along the rows and 23 between each of the 11 pairs of rows, 385
+        // of length 1.05 (the next neighbours are 1.82 away, beyond the 1.4 cut-off).
+        EXPECT_EQ(o.bonds, 385) << plane;
+        // Round-off of 385 unit phasors summed: ~1e-14; 1e-12 is the tolerance.
+        EXPECT_NEAR(o.q6, 1.0, 1e-12) << plane;
+        // A slab that misses the patch has no bonds.
+        EXPECT_EQ(analysis::planar_q6(points, {40.0, 0.0}, plane, 20.0).bonds, 0) << plane;
+    }
+}
+
+TEST(Order, PlanarQ6OfASquareLatticeVanishes) {
+    // Four-fold order has no six-fold component: bonds at θ and θ + π/2 give e^{6iθ} and −e^{6iθ},
+    // and a k × k square patch has as many bonds along one axis as along the other (k(k − 1)
+    // each; the diagonals, 1.48 long, are beyond the 1.4 cut-off). So q6 = 0 up to round-off, at
+    // any orientation; a code that let four-fold order pass for six-fold would give far more.
+    for (const double angle : {0.0, 0.3, 0.7}) {
+        const analysis::PlanarOrder o =
+            analysis::planar_q6(planar_patch(12, 0.0, 1.0, angle, "xz", 10.0), {40.0, 0.0}, "xz", 10.0);
+        EXPECT_EQ(o.bonds, 2 * 12 * 11) << angle;
+        EXPECT_NEAR(o.q6, 0.0, 1e-12) << angle;
+    }
 }
 
 TEST(Order, PlanarQ6OfRandomPointsStaysNearTheNoiseFloor) {
