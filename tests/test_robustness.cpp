@@ -2,6 +2,9 @@
 // the TC model of Luding & McNamara, Granular Matter 1, 113 (1998)).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "helpers.hpp"
 
 using edmd::SimulationError;
@@ -83,10 +86,103 @@ TEST(Collapse, ThreeSpheresAboveTheCriticalRestitutionSeparate) {
     }
 }
 
-TEST(Collapse, TcModelLetsTheCollapsingTrioRunOn) {
-    auto sim = trio(0.05, 1e-3);
-    EXPECT_NO_THROW(run_trio_until(sim, 50.0));
-    EXPECT_GE(sim.time(), 50.0);
+namespace {
+
+// Kinetic energy ½Σ|v|² of a run at rest, from the velocities alone.
+double kinetic_energy(const edmd::Simulation& sim) {
+    double sum = 0.0;
+    for (int id = 0; id < sim.size(); ++id) sum += edmd::dot(sim.velocity(id), sim.velocity(id));
+    return 0.5 * sum;
+}
+
+// Steps `sim` to its next collision and returns the energy that collision took (from the
+// velocities before and after) and the normal speed g·n before it.
+struct Loss {
+    double energy = 0.0, normal_speed = 0.0;
+    int i = -1, j = -1;
+    double time = 0.0;
+};
+
+Loss next_collision_loss(edmd::Simulation& sim) {
+    std::vector<edmd::Vec3> before(sim.size());
+    for (int id = 0; id < sim.size(); ++id) before[id] = sim.velocity(id);
+    const double e0 = kinetic_energy(sim);
+    edmd::StepResult step{};
+    for (int guard = 0; guard < 1000; ++guard) {
+        step = sim.step();
+        if (step.kind == edmd::EventKind::collision) break;
+    }
+    if (step.kind != edmd::EventKind::collision) return {};  // i = -1: none within 1000 events
+    const double L = sim.dynamics().box_length;
+    edmd::Vec3 dr = sim.position_at(step.i, step.time) - sim.position_at(step.j, step.time);
+    for (int a = 0; a < 3; ++a) dr[a] -= L * std::round(dr[a] / L);
+    const double gn = edmd::dot(before[step.i] - before[step.j], (1.0 / edmd::norm(dr)) * dr);
+    return {e0 - kinetic_energy(sim), gn, step.i, step.j, step.time};
+}
+
+}  // namespace
+
+// The TC model's edge: sphere 0 hits sphere 1 (neither has collided before, so e applies), and
+// sphere 1 then hits sphere 2 after a gap just inside or just outside tc_time. Inside, the second
+// collision must be elastic (no energy lost); outside, it loses ¼(1 − e²)(g·n)² with g·n the
+// normal speed 1 arrives with, (1 + e)/2. The gaps are tc_time × (1 ∓ 1 %): far beyond
+// round-off in the times (1e-15) and close enough that a model acting at a different fraction of
+// tc_time (half of it, say) fails one side.
+TEST(TcModel, ACollisionJustInsideTcTimeIsElasticAndJustOutsideLosesTheRestitutionsShare) {
+    const double e = 0.6, tc = 0.1;
+    const double speed = 0.5 * (1.0 + e);  // sphere 1 after the first collision
+    for (const double fraction : {0.99, 1.01}) {
+        const double gap = fraction * tc;
+        edmd::Dynamics d;
+        d.box_length = 10.0;
+        d.restitution = e;
+        d.tc_time = tc;
+        // Contact of 0 and 1 at t = 0.5; 1 then covers speed × gap to touch 2.
+        edmd::Simulation sim(d, {{2, 5, 5}, {3.5, 5, 5}, {4.5 + speed * gap, 5, 5}}, {{1, 0, 0}, {0, 0, 0}, {0, 0, 0}});
+        const Loss first = next_collision_loss(sim);
+        ASSERT_EQ(std::min(first.i, first.j), 0);
+        ASSERT_EQ(std::max(first.i, first.j), 1);
+        // Energies are O(1): round-off ~1e-16; 1e-13 is the tolerance of every comparison here.
+        EXPECT_NEAR(first.energy, 0.25 * (1.0 - e * e) * first.normal_speed * first.normal_speed, 1e-13);
+        sim.begin_averaging();
+        const Loss second = next_collision_loss(sim);
+        ASSERT_EQ(std::min(second.i, second.j), 1);
+        ASSERT_EQ(std::max(second.i, second.j), 2);
+        ASSERT_NEAR(second.time - first.time, gap, 1e-12);
+        ASSERT_NEAR(std::fabs(second.normal_speed), speed, 1e-13);
+        const double expected = fraction < 1.0 ? 0.0 : 0.25 * (1.0 - e * e) * speed * speed;
+        EXPECT_NEAR(second.energy, expected, 1e-13) << "gap " << fraction << " tc_time";
+        // The engine's own account of the loss agrees with the velocities.
+        EXPECT_NEAR(sim.averages().dissipated, expected, 1e-13) << "gap " << fraction << " tc_time";
+    }
+}
+
+TEST(Collapse, TcModelLetsTheCollapsingTrioRunOnLosingEnergyOnlyOutsideTcTime) {
+    // The collapsing trio (e = 0.05) with tc_time = 1e-3: every collision is checked against the
+    // rule, with the times of each sphere's previous collision kept here. A collision is elastic
+    // when either sphere collided less than tc_time before, and loses ¼(1 − e²)(g·n)² otherwise.
+    const double e = 0.05, tc = 1e-3;
+    auto sim = trio(e, tc);
+    std::vector<double> last(3, -1e300);
+    int elastic = 0, inelastic = 0;
+    while (sim.time() < 50.0 && elastic + inelastic < 200) {
+        Loss c;
+        ASSERT_NO_THROW(c = next_collision_loss(sim));
+        if (c.i < 0) break;
+        const bool within = c.time - last[c.i] < tc || c.time - last[c.j] < tc;
+        const double expected = within ? 0.0 : 0.25 * (1.0 - e * e) * c.normal_speed * c.normal_speed;
+        // Energies of O(1): 1e-13 is round-off with a margin.
+        EXPECT_NEAR(c.energy, expected, 1e-13) << "collision at t = " << c.time << (within ? " (within tc_time)" : "");
+        (within ? elastic : inelastic) += 1;
+        last[c.i] = last[c.j] = c.time;
+    }
+    // The trio is caught in the collapse's shrinking gaps at first, so the TC model must have
+    // made some collisions elastic, and the first ones were inelastic.
+    EXPECT_GT(elastic, 0);
+    EXPECT_GT(inelastic, 0);
+    EXPECT_NEAR(sim.momentum().x, 1.0, 1e-12);  // momentum is shared, never lost
+    std::printf("collapsing trio with TC: %d elastic, %d inelastic collisions to t = %.1f\n", elastic, inelastic,
+                sim.time());
 }
 
 TEST(Collapse, DenseShearedSystemCollapsesWithoutTcAndCompletesWithIt) {
