@@ -58,28 +58,73 @@ TEST(Observers, MultipleTauAgreesWithExactWithinOnePercentOfPsiZero) {
     EXPECT_GT(compared, 50);  // levels 0 to 5, lags up to 480 samples (6 τ)
 }
 
-TEST(Observers, AtRestTheAffineFreeDisplacementIsThePlainUnwrappedOne) {
-    auto sim = test::make_simulation(test::make_config(108, 0.3, 1.0, 0.0, 62));
-    std::vector<Vec3> start(108), affine_start(108);
-    for (int id = 0; id < 108; ++id) {
-        start[id] = sim.position_at(id, 0.0);
-        affine_start[id] = sim.affine_free_position_at(id, 0.0);
+// The affine-free displacement in x is ∫Δu_x dt = ∫(V_x − γ̇(Y − L/2)) dt, with V_x and Y the
+// velocity and position of the continuous (unwrapped) trajectory: the unwrapped displacement in x
+// less γ̇ ∫(Y − L/2) dt. Here the unwrapped x is position + image · box edges (edges row (γ̇Lt, L, 0))
+// and the integral of Y is summed by the test itself over every event: between two events every
+// sphere flies freely, so Y is linear and the trapezoid is exact. At rest the correction vanishes
+// and the affine-free displacement is the plain unwrapped one; under shear (N = 108, 300
+// collisions per sphere, about 60 strain units) it is what the mean flow does not carry. An
+// affine-free x integrated from the lab-frame v_x would miss by γ̇ ∫(y − L/2) dt, of order L per
+// unit strain.
+class AffineFree : public ::testing::TestWithParam<double> {};
+
+TEST_P(AffineFree, DisplacementIsTheUnwrappedOneLessTheMeanFlowsShare) {
+    const double shear_rate = GetParam();
+    const int n = 108;
+    auto sim = test::make_simulation(test::make_config(n, 0.3, shear_rate > 0 ? 0.9 : 1.0, shear_rate, 62));
+    sim.run_collisions(n * 20);
+    const double L = sim.dynamics().box_length;
+    auto unwrapped = [&](int id, double t) {
+        Vec3 r = sim.position_at(id, t);
+        r.x += sim.image(id)[0] * L + sim.image(id)[1] * sim.unwrapped_offset(t);
+        r.y += sim.image(id)[1] * L;
+        r.z += sim.image(id)[2] * L;
+        return r;
+    };
+    const double t0 = sim.time();
+    std::vector<Vec3> start(n), affine_start(n);
+    std::vector<double> y_integral(n, 0.0), y_last(n);
+    for (int id = 0; id < n; ++id) {
+        start[id] = unwrapped(id, t0);
+        affine_start[id] = sim.affine_free_position_at(id, t0);
+        y_last[id] = start[id].y;
     }
-    sim.run_collisions(108 * 300);
-    const double L = sim.dynamics().box_length, t = sim.time();
-    double largest = 0.0, typical = 0.0;
-    for (int id = 0; id < 108; ++id) {
-        Vec3 unwrapped = sim.position_at(id, t);
-        for (int a = 0; a < 3; ++a) unwrapped[a] += sim.image(id)[a] * L;
-        const Vec3 plain = unwrapped - start[id];
+    double t_last = t0;
+    const std::int64_t target = sim.counters().collisions + 300LL * n;
+    while (sim.counters().collisions < target) {
+        const double t = sim.step().time;
+        if (t == t_last) continue;
+        for (int id = 0; id < n; ++id) {
+            const double y = unwrapped(id, t).y;  // continuous in time: the same just before the event
+            y_integral[id] += 0.5 * (y + y_last[id] - L) * (t - t_last);
+            y_last[id] = y;
+        }
+        t_last = t;
+    }
+    const double t = sim.time();
+    double largest = 0.0, typical = 0.0, mean_flow = 0.0;
+    for (int id = 0; id < n; ++id) {
+        Vec3 expected = unwrapped(id, t) - start[id];
+        expected.x -= shear_rate * y_integral[id];
         const Vec3 affine_free = sim.affine_free_position_at(id, t) - affine_start[id];
-        largest = std::max(largest, edmd::norm(affine_free - plain));
-        typical += edmd::norm(plain) / 108;
+        largest = std::max(largest, edmd::norm(affine_free - expected));
+        typical += edmd::norm(expected) / n;
+        mean_flow += std::fabs(shear_rate * y_integral[id]) / n;
     }
-    // The same flights summed in two orders: equal up to round-off (~1e-15 per flight).
-    EXPECT_LT(largest, 1e-10) << "typical displacement " << typical;
+    // Both sides add ~10^5 flights of O(1) numbers, each with round-off ~1e-16 of the box-sized
+    // coordinates (L ≈ 7): ~1e-11 d when they random-walk; 1e-9 d is the bound. The bug the test
+    // is after misses by the mean flow's share, ~10 d here.
+    EXPECT_LT(largest, 1e-9) << "typical displacement " << typical << ", mean flow's share " << mean_flow;
     EXPECT_GT(typical, 1.0);
+    if (shear_rate > 0) {
+        EXPECT_GT(mean_flow, 10.0 * typical) << "the test must see a mean-flow share far above the displacement";
+    }
+    std::printf("shear %.1f: worst %.3g d, typical displacement %.3g d, mean flow's share %.3g d\n", shear_rate, largest,
+                typical, mean_flow);
 }
+
+INSTANTIATE_TEST_SUITE_P(RestAndShear, AffineFree, ::testing::Values(0.0, 1.0));
 
 TEST(Observers, AffineFreeDisplacementIsContinuousAcrossTheShearedBoundary) {
     edmd::Dynamics d;
