@@ -33,9 +33,14 @@ TEST_P(DenseRun, NoOverlapBeyondRoundOff) {
     const int n = 500;
     auto sim = test::make_simulation(test::make_config(n, 0.59, restitution, shear_rate, 51));
     sim.run_collisions(20000LL * n);  // 2×10⁴ collisions per particle
-    // The engine stops past 1e-9 d on its own; check the record and an independent O(N²) scan.
-    EXPECT_LT(sim.counters().max_overlap, 1e-9);
-    EXPECT_LT(sim.deepest_overlap_at(sim.time()), 1e-9);
+    // The engine itself stops past overlap_tolerance = 1e-9 d, so a bound there could never fail.
+    // Round-off: contact is computed from coordinates up to L ≈ 9.6 d, whose last bit is ~2e-15 d,
+    // so a correct engine leaves overlaps of a few 1e-15 d (3e-15 seen here over 10^7 collisions).
+    // 1e-12 d, the engine's own counting threshold, is several hundred times that, and a predictor
+    // that lost precision (e.g. the cancelling root (−b − √(b² − ac))/a) goes beyond it.
+    EXPECT_EQ(sim.counters().overlaps, 0) << "collisions found overlapping by more than 1e-12 d";
+    EXPECT_LT(sim.counters().max_overlap, 1e-12);
+    EXPECT_LT(sim.deepest_overlap_at(sim.time()), 1e-12);  // an independent O(N²) scan of the final state
     std::printf("phi 0.59 e %.2f shear %.1f: max overlap %.3g d, overlaps > 1e-12 d: %lld\n", restitution,
                 shear_rate, sim.counters().max_overlap, static_cast<long long>(sim.counters().overlaps));
 }
@@ -194,5 +199,7 @@ TEST(Collapse, DenseShearedSystemCollapsesWithoutTcAndCompletesWithIt) {
     config.tc_time = 1e-4;
     auto with = test::make_simulation(config);
     EXPECT_NO_THROW(with.run_collisions(500 * 500));
-    EXPECT_LT(with.counters().max_overlap, 1e-9);
+    // Round-off only, as for the dense runs above (1e-9 d is where the engine would have stopped).
+    EXPECT_EQ(with.counters().overlaps, 0);
+    EXPECT_LT(with.counters().max_overlap, 1e-12);
 }
