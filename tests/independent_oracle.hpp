@@ -100,3 +100,52 @@ inline HandCollision hand_collision(double e, const PairImage& p, edmd::Vec3 vi,
 }
 
 }  // namespace test
+
+#include "simulation.hpp"
+
+namespace test {
+
+// One executed collision seen from outside the engine: the pair's nearest image and relative
+// velocity just before it (its g·n gives the loss the rule prescribes), and the velocity change
+// of sphere i (the momentum it received; j received the opposite).
+struct WatchedCollision {
+    int i = -1, j = -1;
+    double time = 0.0;
+    PairImage before;
+    edmd::Vec3 delta_v_i;
+    double normal_speed() const { return edmd::dot(before.dv, (1.0 / edmd::norm(before.dr)) * before.dr); }
+};
+
+// Steps a simulation while keeping the velocities every sphere had before its latest event, so
+// that each collision can be recomputed from the public state alone.
+class CollisionWatcher {
+public:
+    explicit CollisionWatcher(const edmd::Simulation& sim) : v_(sim.size()) {
+        for (int id = 0; id < sim.size(); ++id) v_[id] = sim.velocity(id);
+    }
+    // One event; true (and `out` filled) when it was an executed collision.
+    bool step(edmd::Simulation& sim, WatchedCollision& out) {
+        const std::int64_t collisions = sim.counters().collisions;
+        const edmd::StepResult s = sim.step();
+        if (s.kind == edmd::EventKind::collision && sim.counters().collisions > collisions) {
+            const double L = sim.dynamics().box_length, shear_rate = sim.dynamics().shear_rate;
+            out.i = s.i;
+            out.j = s.j;
+            out.time = s.time;
+            out.before = nearest_image(sim.position_at(s.i, s.time), v_[s.i], sim.position_at(s.j, s.time), v_[s.j], L,
+                                       shear_rate, s.time);
+            out.delta_v_i = sim.velocity(s.i) - v_[s.i];
+            v_[s.i] = sim.velocity(s.i);
+            v_[s.j] = sim.velocity(s.j);
+            return true;
+        }
+        if (s.i >= 0) v_[s.i] = sim.velocity(s.i);
+        if (s.j >= 0) v_[s.j] = sim.velocity(s.j);
+        return false;
+    }
+
+private:
+    std::vector<edmd::Vec3> v_;
+};
+
+}  // namespace test
