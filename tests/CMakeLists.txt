@@ -36,6 +36,13 @@ target_link_libraries(edstat_tests PRIVATE analysis GTest::gtest_main)
 target_compile_definitions(edstat_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
 add_dependencies(edstat_tests edsim edstat)
 gtest_discover_tests(edstat_tests PROPERTIES LABELS pipeline)
+# A sheared run through edsim and edstat against what the test recomputes from its snapshots and
+# from the same trajectory re-run through the engine's interface.
+add_executable(edstat_shear_tests test_edstat_shear.cpp)
+target_link_libraries(edstat_shear_tests PRIVATE engine analysis common GTest::gtest_main)
+target_compile_definitions(edstat_shear_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
+add_dependencies(edstat_shear_tests edsim edstat)
+gtest_discover_tests(edstat_shear_tests PROPERTIES LABELS pipeline)
 # The fuzzer of damaged run files and tables for edstat (seconds).
 add_executable(edstat_fuzz_tests test_edstat_fuzz.cpp)
 target_link_libraries(edstat_fuzz_tests PRIVATE common GTest::gtest_main)

@@ -54,8 +54,14 @@ TEST_P(EquationOfState, MatchesCarnahanStarlingAndTheCollisionIdentity) {
     const double phi = GetParam();
     const Measured m = measure(phi);
     const double z_cs = test::carnahan_starling_z(phi);
-    // CS is itself 0.1–0.3 % low at these densities; block errors are ~0.05 %: 0.5 % leaves room.
-    EXPECT_NEAR(m.z.mean / z_cs, 1.0, 5e-3) << "Z = " << m.z.mean << " ± " << m.z.error << ", CS " << z_cs;
+    // The reference is Kolafa's correction of Carnahan–Starling (Kolafa, Labík & Malijevský, PCCP
+    // 6, 2335 (2004)), Z = (1 + φ + φ² − (2/3)(φ³ + φ⁴))/(1 − φ)³, good to ~1e-4 in the fluid; CS
+    // itself is low by |Z_K − Z_CS| (0.2 % at φ = 0.45). Tolerance: 4.8 block errors (Student's t,
+    // 9 degrees of freedom, two-sided 1e-3) plus 1/N for the finite size of the NVE fluid, whose
+    // pressure differs from the thermodynamic limit at order 1/N (0.2 % at N = 500).
+    const double z_kolafa = (1 + phi + phi * phi - (2.0 / 3.0) * (std::pow(phi, 3) + std::pow(phi, 4))) / std::pow(1 - phi, 3);
+    EXPECT_LT(std::fabs(m.z.mean / z_kolafa - 1.0), 4.8 * m.z.error / z_kolafa + 1.0 / 500)
+        << "Z = " << m.z.mean << " ± " << m.z.error << ", Kolafa " << z_kolafa << ", CS " << z_cs;
     // ω = 6 (Z − 1) √(T/π) holds exactly for a Maxwellian fluid (flux-weighted ⟨|g·n|⟩ = √(πT));
     // both sides come from the same collisions, so their ratio is far more precise than 0.2 %.
     const double identity = 6.0 * m.z_collisional.mean / std::sqrt(std::numbers::pi);
