@@ -5,7 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <numbers>
+#include <tuple>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -137,27 +141,78 @@ void replace_with_empty(hid_t file, const std::string& name, const std::vector<h
 
 }  // namespace
 
-TEST_F(Edstat, VacfStartsAtOneAndIsIsotropicAtRest) {
+// The vacf sums of a run file, read here with HDF5 directly: origins [B][L], sum [B][L][3][3].
+struct VacfBlocks {
+    std::vector<double> lag, sum, origins;
+    std::size_t blocks = 0, lags = 0;
+    double component(std::size_t block, std::size_t lag, int c) const {
+        return sum[(block * lags + lag) * 9 + c] / origins[block * lags + lag];
+    }
+};
+
+VacfBlocks read_vacf_blocks(const fs::path& path) {
+    const common::h5::Handle f = common::h5::open_file(path.string());
+    VacfBlocks out;
+    std::vector<hsize_t> dims;
+    out.lag = common::h5::read_doubles(f, "/results/vacf/lag");
+    out.sum = common::h5::read_doubles(f, "/results/vacf/sum", &dims);
+    for (const auto o : common::h5::read_int64s(f, "/results/vacf/origins")) out.origins.push_back(static_cast<double>(o));
+    out.blocks = dims.at(0);
+    out.lags = dims.at(1);
+    return out;
+}
+
+TEST_F(Edstat, VacfStartsAtTheTemperatureAndIsIsotropicAtRest) {
     const fs::path table = dir_ / "vacf.tsv";
     ASSERT_EQ(run_status(edstat("vacf " + (dir_ / "a.h5").string() + " " + (dir_ / "b.h5").string() + " -o " + table.string())), 0);
     const Rows t = read_table(table);
     ASSERT_GT(t.rows.size(), 40u);
-    for (const char* c : {"psi", "psi_xx", "psi_yy", "psi_zz", "psi_xz"}) EXPECT_EQ(t.at(0, c), 1.0) << c;
     EXPECT_EQ(t.at(0, "t"), 0.0);
-    // At rest the three directions are equivalent: within 4.5 combined errors at every lag up to 2τ.
-    // With 40 jackknife blocks (t distribution, 39 dof) a false alarm among the ~150 comparisons
-    // has odds of about 1 %.
+    // ψ(0) = 1 holds by construction; what can be wrong is the correlation it divides by. At lag 0
+    // corr = ⟨|Δu|²⟩/3 per sphere = Σ|v|²/(3N) = T (N − 1)/N at every sample, and an elastic run at
+    // rest keeps T = T0 = 1 exactly (velocities rescaled to it, energy conserved to ~1e-13).
+    EXPECT_NEAR(t.at(0, "corr"), 107.0 / 108.0, 1e-9);
+    // The scaled time of an elastic run is t / t_E with Enskog's mean free time at T = 1,
+    // t_E = 1/(4ρ g(1) √π), ρ = 6φ/π and the Carnahan–Starling contact value at φ = 0.3.
+    const double phi = 0.3, rho = 6.0 * phi / std::numbers::pi, g1 = (1 - phi / 2) / std::pow(1 - phi, 3);
+    const double t_enskog = 1.0 / (4.0 * rho * g1 * std::sqrt(std::numbers::pi));
+    for (std::size_t r = 0; r < t.rows.size(); r += 10)
+        EXPECT_NEAR(t.at(r, "t_over_tE"), t.at(r, "t") / t_enskog, 1e-12 * (1.0 + t.at(r, "t") / t_enskog));
+    // At rest the three directions are equivalent: ψ_xx − ψ_yy (and the other pairs) vanishes at
+    // every lag up to 2τ within 4.5 errors. The errors are not the jackknife's under test: they
+    // come from the 40 production blocks of the two runs read here from the run files, as the
+    // plain standard error of the per-block differences (each block's ψ from its own sums). Their
+    // ratio over the error follows Student's t with 39 degrees of freedom: 4.5 errors is a
+    // two-sided 6e-5 test, so a false alarm among the ~150 comparisons has odds of about 1 %.
+    const VacfBlocks a = read_vacf_blocks(dir_ / "a.h5"), b = read_vacf_blocks(dir_ / "b.h5");
+    ASSERT_EQ(a.lag, b.lag);
     int compared = 0;
     for (std::size_t r = 1; r < t.rows.size() && t.at(r, "t") <= 2.0; ++r) {
-        for (const auto& [a, b] : {std::pair{"psi_xx", "psi_yy"}, std::pair{"psi_yy", "psi_zz"}, std::pair{"psi_xx", "psi_zz"}}) {
-            const double sigma = std::hypot(t.at(r, std::string(a) + "_err"), t.at(r, std::string(b) + "_err"));
-            EXPECT_LT(std::fabs(t.at(r, a) - t.at(r, b)), 4.5 * sigma) << a << " vs " << b << " at t = " << t.at(r, "t");
+        const auto lag = static_cast<std::size_t>(std::find(a.lag.begin(), a.lag.end(), t.at(r, "t")) - a.lag.begin());
+        ASSERT_LT(lag, a.lags) << "the table's lag " << t.at(r, "t") << " is not in the run file";
+        for (const auto& [x, y, cx, cy] : {std::tuple{"psi_xx", "psi_yy", 0, 4}, std::tuple{"psi_yy", "psi_zz", 4, 8},
+                                            std::tuple{"psi_xx", "psi_zz", 0, 8}}) {
+            std::vector<double> differences;
+            for (const VacfBlocks* run : {&a, &b})
+                for (std::size_t k = 0; k < run->blocks; ++k)
+                    differences.push_back(run->component(k, lag, cx) / run->component(k, 0, cx) -
+                                          run->component(k, lag, cy) / run->component(k, 0, cy));
+            const double n = static_cast<double>(differences.size());
+            double mean = 0.0, var = 0.0;
+            for (const double d : differences) mean += d / n;
+            for (const double d : differences) var += (d - mean) * (d - mean) / (n - 1.0);
+            const double error = std::sqrt(var / n);
+            EXPECT_LT(std::fabs(t.at(r, x) - t.at(r, y)), 4.5 * error) << x << " vs " << y << " at t = " << t.at(r, "t");
+            // and the jackknife's error of ψ_xx is of the size the blocks say (within a factor 2:
+            // a √2 from combining two components, and the scatter of 40 blocks' variance, ±25 %).
+            if (std::string(x) == "psi_xx" && std::string(y) == "psi_yy") {
+                EXPECT_GT(t.at(r, "psi_xx_err"), 0.25 * error) << "t = " << t.at(r, "t");
+                EXPECT_LT(t.at(r, "psi_xx_err"), 2.0 * error) << "t = " << t.at(r, "t");
+            }
             ++compared;
         }
     }
     EXPECT_GT(compared, 60);
-    // Elastic runs are scaled by the Enskog mean free time.
-    EXPECT_NE(std::find(t.names.begin(), t.names.end(), "t_over_tE"), t.names.end());
 }
 
 TEST_F(Edstat, IdenticalInputGivesIdenticalBytes) {
@@ -204,8 +259,7 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
                          table.string())),
               0);
     std::ifstream in(table);
-    std::string line, header, names;
-    std::vector<std::vector<std::string>> rows;
+    std::string line, header, names, first_label;
     while (std::getline(in, line)) {
         if (line.rfind("# columns:", 0) == 0) header = line;
         if (line.empty() || line[0] == '#') continue;
@@ -213,27 +267,26 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
             names = line;
             continue;
         }
-        std::istringstream cells(line);
-        std::vector<std::string> row;
-        std::string cell;
-        while (std::getline(cells, cell, '\t')) row.push_back(cell);
-        rows.push_back(row);
+        if (first_label.empty()) first_label = line.substr(0, line.find('\t'));
     }
     // The columns in DESIGN.md's order.
     EXPECT_NE(header.find("run phi[1] restitution[1] shear_rate[1/tau] N[1] seed[1] T[m d^2/tau^2] T_over_shear2"),
               std::string::npos) << header;
     EXPECT_EQ(names.rfind("run\tphi\trestitution\tshear_rate\tN\tseed\tT\tT_over_shear2\t", 0), 0u) << names;
-    ASSERT_EQ(rows.size(), 2u);
-    auto value = [&](int row, int column) { return std::stod(rows[row].at(column)); };
-    // Columns: 0 run, 6 T, 8 Z, 9 Z_CS, 18 Q6, 19 crystallised, 20 overlaps.
-    EXPECT_EQ(rows[0][0], "fluid");
-    EXPECT_NEAR(value(0, 6), 1.0, 1e-9);                       // elastic: T stays at T0
-    EXPECT_NEAR(value(0, 8) / value(0, 9), 1.0, 0.02);         // 2.5×10⁵ collisions: Z to ~0.5 %
-    EXPECT_LT(value(0, 18), 0.05);                             // melted: no bond order (N = 500)
-    EXPECT_EQ(value(0, 19), 0.0);
-    EXPECT_GT(value(1, 18), 0.3);                              // the FCC start kept its lattice
-    EXPECT_EQ(value(1, 19), 1.0);
-    EXPECT_EQ(value(0, 20), 0.0);
+    // Values by column name, with the analysis' reader.
+    const Rows t = read_table(table);
+    ASSERT_EQ(t.rows.size(), 2u);
+    EXPECT_EQ(first_label, "fluid");
+    EXPECT_NEAR(t.at(0, "T"), 1.0, 1e-9);  // elastic: T stays at T0 (energy conserved to ~1e-13)
+    // Z of 2.5×10⁵ collisions has a block error of ~0.1 %, CS is 0.1 % low at φ = 0.3 and the
+    // finite size of N = 500 shifts Z by O(1/N): 2 % is far outside all three and catches a
+    // pressure tensor off by a factor (a virial with its ½ missing is 60 % off).
+    EXPECT_NEAR(t.at(0, "Z") / t.at(0, "Z_CS"), 1.0, 0.02);
+    EXPECT_LT(t.at(0, "Q6"), 0.05);   // melted: no bond order (N = 500: ~1/√(6N) ≈ 0.02)
+    EXPECT_EQ(t.at(0, "crystallised"), 0.0);
+    EXPECT_GT(t.at(1, "Q6"), 0.3);    // the FCC start kept its lattice (perfect FCC: 0.575)
+    EXPECT_EQ(t.at(1, "crystallised"), 1.0);
+    EXPECT_EQ(t.at(0, "overlaps"), 0.0);
 }
 
 TEST_F(Edstat, FitsTheVacfAndRefusesUnknownColumnsAndEmptyWindows) {
@@ -258,10 +311,65 @@ TEST_F(Edstat, Q6TableHasBothPlanesWithTheirNoiseFloorAndAGr) {
     ASSERT_EQ(run_status(edstat("q6 " + (dir_ / "fluid.h5").string() + " -o " + table.string() + " --gr " + gr.string())), 0);
     const Rows t = read_table(table);
     ASSERT_EQ(t.rows.size(), 2u);
+    // The planar q6 recomputed here from the stored frames (all of them, as the table takes):
+    // slabs 1 d thick at y (plane x–z) or z (plane x–y) = (s + ½) L / ⌊L⌋, bonds between slab
+    // members closer than 1.4 d in the plane (nearest periodic image; the run is at rest), and
+    // q6 = |Σ e^{6iθ}| / bonds per slab, averaged over slabs and frames; the noise floor is
+    // 1/√(mean bonds per slab), the q6 of bonds at random angles.
+    {
+        const common::h5::Handle f = common::h5::open_file((dir_ / "fluid.h5").string());
+        std::vector<hsize_t> dims;
+        const auto position = common::h5::read_doubles(f, "/particles/all/position/value", &dims);
+        const auto edges = common::h5::read_doubles(f, "/particles/all/box/edges/value");
+        const std::size_t frames = dims.at(0), n = dims.at(1);
+        const double L = edges[0];
+        const int slabs = static_cast<int>(std::floor(L));
+        for (std::size_t plane = 0; plane < 2; ++plane) {
+            const int normal = plane == 0 ? 1 : 2, other = plane == 0 ? 2 : 1;  // row 0 is x–z, row 1 x–y
+            double q6_sum = 0.0, bonds_sum = 0.0, samples = 0.0;
+            for (std::size_t fr = 0; fr < frames; ++fr)
+                for (int s = 0; s < slabs; ++s) {
+                    const double centre = (s + 0.5) * L / slabs;
+                    std::vector<std::size_t> members;
+                    for (std::size_t i = 0; i < n; ++i) {
+                        double d = position[3 * (fr * n + i) + normal] - centre;
+                        d -= L * std::round(d / L);
+                        if (std::fabs(d) < 0.5) members.push_back(i);
+                    }
+                    std::complex<double> sum = 0.0;
+                    int bonds = 0;
+                    for (std::size_t a = 0; a < members.size(); ++a)
+                        for (std::size_t b = a + 1; b < members.size(); ++b) {
+                            const double* pa = &position[3 * (fr * n + members[a])];
+                            const double* pb = &position[3 * (fr * n + members[b])];
+                            double u = pb[0] - pa[0], v = pb[other] - pa[other];
+                            u -= L * std::round(u / L);
+                            v -= L * std::round(v / L);
+                            if (u * u + v * v >= 1.4 * 1.4) continue;
+                            sum += std::exp(std::complex<double>(0.0, 6.0 * std::atan2(v, u)));
+                            ++bonds;
+                        }
+                    if (bonds == 0) continue;
+                    q6_sum += std::abs(sum) / bonds;
+                    bonds_sum += bonds;
+                    samples += 1.0;
+                }
+            // The same bonds summed in another order: round-off, 1e-12.
+            EXPECT_NEAR(t.at(plane, "bonds_per_slab"), bonds_sum / samples, 1e-9) << "plane " << plane;
+            EXPECT_NEAR(t.at(plane, "q6"), q6_sum / samples, 1e-12) << "plane " << plane;
+            EXPECT_NEAR(t.at(plane, "noise_floor"), 1.0 / std::sqrt(bonds_sum / samples), 1e-12) << "plane " << plane;
+        }
+    }
     for (std::size_t r = 0; r < 2; ++r) {
         EXPECT_GT(t.at(r, "bonds_per_slab"), 20.0);
-        EXPECT_NEAR(t.at(r, "noise_floor"), 1.0 / std::sqrt(t.at(r, "bonds_per_slab")), 1e-12);
-        EXPECT_LT(t.at(r, "q6"), 3.0 * t.at(r, "noise_floor"));  // a fluid: no planar order above noise
+        // A fluid has no planar order: for bonds at independent random angles q6 has the mean
+        // √(π/4) × floor = 0.89 floor (Rayleigh), and a fluid's neighbours, which exclude each
+        // other, sit near that. Its mean over the slabs and frames, within 4 of its errors of it,
+        // with a 30 % allowance for the angular correlations of packed neighbours.
+        const double random = std::sqrt(std::numbers::pi / 4.0) * t.at(r, "noise_floor");
+        EXPECT_LT(std::fabs(t.at(r, "q6") - random), 0.3 * random + 4.0 * t.at(r, "q6_err"))
+            << "q6 " << t.at(r, "q6") << " ± " << t.at(r, "q6_err") << ", random arrangement " << random;
+        std::printf("plane %zu: q6 %.4f +- %.4f, random arrangement %.4f\n", r, t.at(r, "q6"), t.at(r, "q6_err"), random);
     }
     // g(r) of hard spheres: empty well inside a diameter (slabs are 1 d thick, so some pairs sit
     // closer in projection), a contact peak above 1.
