@@ -642,16 +642,40 @@ TEST_F(Edstat, FitRefusesDamagedTablesNamingTheFileAndLine) {
     const std::size_t row = header + 5;  // a data row inside the fit window (line row + 1)
     const std::string line_of_row = "line " + std::to_string(row + 1);
     const fs::path short_row = write("short_row.tsv", edited(row, [](std::string& l) { l = l.substr(0, l.rfind('\t')); }));
-    const fs::path word = write("word.tsv", edited(row, [](std::string& l) {
-        const std::size_t second = l.find('\t', l.find('\t') + 1);
-        l = l.substr(0, second + 1) + "0.5x" + l.substr(l.find('\t', second + 1));  // psi = "0.5x"
+    // Split a line at tabs, and join fields back.
+    auto fields = [](const std::string& l) {
+        std::vector<std::string> out;
+        std::size_t start = 0;
+        for (std::size_t tab; (tab = l.find('\t', start)) != std::string::npos; start = tab + 1) out.push_back(l.substr(start, tab - start));
+        out.push_back(l.substr(start));
+        return out;
+    };
+    auto join = [](const std::vector<std::string>& f) {
+        std::string joined;
+        for (std::size_t c = 0; c < f.size(); ++c) {
+            if (c > 0) joined += '\t';
+            joined += f[c];
+        }
+        return joined;
+    };
+    const std::vector<std::string> names = fields(lines[header]);
+    auto column_index = [&](const std::string& name) {
+        return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+    };
+    ASSERT_LT(column_index("psi"), names.size()) << lines[header];
+    const fs::path word = write("word.tsv", edited(row, [&](std::string& l) {
+        std::vector<std::string> f = fields(l);
+        f.at(column_index("psi")) = "0.5x";
+        l = join(f);
     }));
     const fs::path cut = write("cut.tsv", std::vector<std::string>(lines.begin(), lines.begin() + row + 1), false);
+    const std::size_t err_column = column_index("psi_err");
+    ASSERT_LT(err_column, names.size()) << lines[header];
     std::vector<std::string> no_err_column = lines;
-    for (std::size_t k = header; k < no_err_column.size(); ++k) {  // drop the column psi_err (the 4th)
-        std::string& l = no_err_column[k];
-        const std::size_t a = l.find('\t', l.find('\t', l.find('\t') + 1) + 1), b = l.find('\t', a + 1);
-        l = l.substr(0, a) + l.substr(b);
+    for (std::size_t k = header; k < no_err_column.size(); ++k) {  // drop the column named psi_err
+        std::vector<std::string> f = fields(no_err_column[k]);
+        f.erase(f.begin() + static_cast<std::ptrdiff_t>(err_column));
+        no_err_column[k] = join(f);
     }
     const fs::path missing = write("missing_column.tsv", no_err_column);
     const fs::path empty = write("empty.tsv", {});
