@@ -100,7 +100,13 @@ std::string edstat_binary() {
 // Every call is bounded: an edstat that blocks on a FIFO or loops must fail the test, not hang it.
 std::string edstat(const std::string& arguments) { return "timeout 20 " + edstat_binary() + " " + arguments; }
 
-std::string quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+// (Appended piece by piece: GCC 12 warns wrongly about "'" + string + "'" once inlined, bug 105651.)
+std::string quoted(const fs::path& path) {
+    std::string out = "'";
+    out += path.string();
+    out += '\'';
+    return out;
+}
 
 std::string file_bytes(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
