@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <ostream>
+#include <string>
 
 #include "helpers.hpp"
 #include "independent_oracle.hpp"
@@ -17,6 +20,10 @@ struct Case {
     double phi, restitution, shear_rate;
     const char* neighbours;
 };
+
+void PrintTo(const Case& c, std::ostream* os) {
+    *os << "phi " << c.phi << ", e " << c.restitution << ", shear rate " << c.shear_rate << ", " << c.neighbours;
+}
 
 class IndependentOracle : public ::testing::TestWithParam<Case> {};
 
@@ -84,6 +91,13 @@ TEST_P(IndependentOracle, NextCollisionAndPostCollisionVelocitiesMatchTheHandCom
 
 INSTANTIATE_TEST_SUITE_P(RestAndShear, IndependentOracle,
                          ::testing::Values(Case{0.30, 0.9, 0.0, "cells"}, Case{0.50, 0.8, 0.0, "lists"},
-                                           Case{0.45, 0.9, 1.0, "cells"}, Case{0.30, 1.0, 2.0, "cells"}));
+                                           Case{0.45, 0.9, 1.0, "cells"}, Case{0.30, 1.0, 2.0, "cells"}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                             // e.g. phi30_e90_shear0_cells: readable, and the same in every build
+                             const Case& c = info.param;
+                             return "phi" + std::to_string(std::lround(100 * c.phi)) + "_e" +
+                                    std::to_string(std::lround(100 * c.restitution)) + "_shear" +
+                                    std::to_string(std::lround(c.shear_rate)) + "_" + c.neighbours;
+                         });
 
 }  // namespace
