@@ -10,6 +10,7 @@ compiles), survives when every test passes. Prints a table and writes it to DIR/
 Exit status: 0 when every mutant not marked equivalent is killed, 1 otherwise, 2 on a bad list.
 """
 import argparse
+import fcntl
 import os
 import shutil
 import subprocess
@@ -114,6 +115,12 @@ def main():
         return 0
     work = Path(arguments.work)
     work.mkdir(parents=True, exist_ok=True)
+    # One run at a time in a work folder: two would plant mutants in each other's copy.
+    lock = open(work / "run.lock", "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fail(f"{work} is in use by another mutants run")
     source = copy_tree(work)
     build_dir = work / "build"
     with open(work / "baseline.log", "w") as log:
