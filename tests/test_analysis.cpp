@@ -16,21 +16,28 @@ using analysis::PooledBlocks;
 
 namespace {
 
-// One lag, one component, `blocks` blocks of equal weight whose means are N(mu, sigma²).
-analysis::RunData synthetic_run(gsl_rng* rng, int blocks, double mu, double sigma) {
+// One lag, one component; block b holds weights[b] origins, each an independent value of
+// variance sigma0², so that its mean is N(mu, sigma0² / weights[b]).
+analysis::RunData synthetic_run(gsl_rng* rng, const std::vector<std::int64_t>& weights, double mu, double sigma0) {
     analysis::RunData run;
     run.path = "synthetic.h5";
     run.state.particles = 1;
     run.msd.components = 3;
     run.msd.lag = {1.0};
     run.msd.lag_steps = {1};
-    run.msd.blocks = blocks;
-    for (int b = 0; b < blocks; ++b) {
-        const double mean = mu + gsl_ran_gaussian(rng, sigma);
-        run.msd.sum.insert(run.msd.sum.end(), {100 * mean, 100 * mean, 100 * mean});  // 100 origins
-        run.msd.origins.push_back(100);
+    run.msd.blocks = static_cast<int>(weights.size());
+    for (const std::int64_t weight : weights) {
+        const double w = static_cast<double>(weight);
+        const double mean = mu + gsl_ran_gaussian(rng, sigma0 / std::sqrt(w));
+        run.msd.sum.insert(run.msd.sum.end(), {w * mean, w * mean, w * mean});
+        run.msd.origins.push_back(weight);
     }
     return run;
+}
+
+// `blocks` blocks of 100 origins each, whose means are N(mu, sigma²).
+analysis::RunData synthetic_run(gsl_rng* rng, int blocks, double mu, double sigma) {
+    return synthetic_run(rng, std::vector<std::int64_t>(static_cast<std::size_t>(blocks), 100), mu, 10.0 * sigma);
 }
 
 double mean_squared_error_bar(int seeds, int trials) {
@@ -70,19 +77,7 @@ double jackknife_variance_ratio(int blocks, int trials, unsigned long seed) {
     }
     double sum = 0.0;
     for (int t = 0; t < trials; ++t) {
-        analysis::RunData run;
-        run.path = "synthetic.h5";
-        run.state.particles = 1;
-        run.msd.components = 3;
-        run.msd.lag = {1.0};
-        run.msd.lag_steps = {1};
-        run.msd.blocks = blocks;
-        for (int b = 0; b < blocks; ++b) {
-            const double w = static_cast<double>(weights[b]);
-            const double mean = mu + gsl_ran_gaussian(rng, sigma0 / std::sqrt(w));
-            run.msd.sum.insert(run.msd.sum.end(), {w * mean, w * mean, w * mean});
-            run.msd.origins.push_back(weights[b]);
-        }
+        const analysis::RunData run = synthetic_run(rng, weights, mu, sigma0);
         const analysis::Estimate e = analysis::Jackknife(analysis::pool({run}, false))
                                          .estimate([](const std::vector<double>& m) { return m[0]; });
         sum += e.error * e.error;

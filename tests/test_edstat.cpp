@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "damage_hdf5.hpp"
 #include "h5file.hpp"
 #include "output_file.hpp"
 #include "sha256.hpp"
@@ -135,15 +136,7 @@ void damaged_copy(const fs::path& from, const fs::path& to, Change change) {
     H5Fclose(file);
 }
 
-// Replaces the dataset `name` by an empty one of shape `dims` (a zero in them) of doubles.
-void replace_with_empty(hid_t file, const std::string& name, const std::vector<hsize_t>& dims) {
-    ASSERT_GE(H5Ldelete(file, name.c_str(), H5P_DEFAULT), 0) << name;
-    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-    const hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    ASSERT_GE(set, 0) << name;
-    H5Dclose(set);
-    H5Sclose(space);
-}
+using test::replace_with_empty;
 
 }  // namespace
 

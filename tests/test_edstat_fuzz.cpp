@@ -15,6 +15,8 @@
 #include <set>
 #include <sstream>
 
+#include "damage_hdf5.hpp"
+
 // GCC 12 warns wrongly about std::string concatenation here (GCC bug 105651, fixed in GCC 13).
 #pragma GCC diagnostic ignored "-Wrestrict"
 
@@ -109,12 +111,7 @@ const std::vector<Emptied> emptied_datasets = {
 void replace_with_empty(const fs::path& path, const std::string& name, const std::vector<hsize_t>& dims) {
     const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(file, 0) << path;
-    ASSERT_GE(H5Ldelete(file, name.c_str(), H5P_DEFAULT), 0) << name;
-    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-    const hid_t set = H5Dcreate2(file, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    ASSERT_GE(set, 0) << name;
-    H5Dclose(set);
-    H5Sclose(space);
+    test::replace_with_empty(file, name, dims);
     H5Fclose(file);
 }
 
