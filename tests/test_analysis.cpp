@@ -255,6 +255,96 @@ TEST(Fit, AkaikeWeighsTheFitAgainstTheParameterCountOnNoisyData) {
     EXPECT_LT(kept, 0.91);
 }
 
+namespace {
+
+// The model and its derivatives in the parameters, written out here from the formulas in fit.hpp
+// (not taken from fit.cpp), for the checks below.
+std::vector<double> model_gradient(const std::string& model, const std::vector<double>& p, double t, double& y) {
+    if (model == "power") {
+        y = p[0] * std::pow(t, -p[1]);
+        return {std::pow(t, -p[1]), -std::log(t) * y};
+    }
+    if (model == "exp") {
+        const double e = std::exp(-t / p[1]);
+        y = p[0] * e;
+        return {e, y * t / (p[1] * p[1])};
+    }
+    const double s = std::pow(t / p[1], p[2]), e = std::exp(-s);
+    y = p[0] * e;
+    return {e, y * p[2] * s / p[1], -y * s * std::log(t / p[1])};
+}
+
+double chi_square(const std::string& model, const std::vector<double>& p, const std::vector<double>& t,
+                  const std::vector<double>& y, const std::vector<double>& sigma) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        double value = 0.0;
+        model_gradient(model, p, t[i], value);
+        sum += std::pow((y[i] - value) / sigma[i], 2);
+    }
+    return sum;
+}
+
+}  // namespace
+
+// On noisy data, where the starting guess (a straight line in log space) is not the answer, the
+// fit must land on the minimum of χ² (no step of a hundredth of a standard error in any
+// parameter lowers it by more than round-off) and report the standard errors of the curvature
+// there, sqrt(diag((JᵀWJ)⁻¹)) with J from the model's own derivatives, to 1e-4 (the fit stops
+// within about 1e-8 of the minimum in each parameter; J at a point that close differs by less).
+TEST(Fit, NoisyFitsLandOnTheChiSquareMinimumWithItsCurvatureErrors) {
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 31);
+    std::vector<double> t;
+    for (int i = 0; i < 30; ++i) t.push_back(0.2 * std::pow(10.0, i / 29.0 * 1.3));
+    const std::vector<std::pair<std::string, std::vector<double>>> cases = {
+        {"power", {1.3, 2.5}}, {"exp", {0.9, 0.7}}, {"stretched", {1.1, 0.8, 0.7}}};
+    for (const auto& [model, truth] : cases) {
+        std::vector<double> y, sigma;
+        for (const double x : t) {
+            double value = 0.0;
+            model_gradient(model, truth, x, value);
+            sigma.push_back(0.05 * value);
+            y.push_back(value + gsl_ran_gaussian(rng, sigma.back()));
+        }
+        const analysis::FitResult fit = analysis::fit_model(model, t, y, sigma, 0, 10);
+        const std::size_t k = truth.size();
+        ASSERT_EQ(fit.values.size(), k) << model;
+        // Curvature: JᵀWJ at the fitted parameters, inverted (Gauss–Jordan, k <= 3).
+        std::vector<std::vector<double>> a(k, std::vector<double>(2 * k, 0.0));
+        for (std::size_t i = 0; i < t.size(); ++i) {
+            double value = 0.0;
+            const std::vector<double> g = model_gradient(model, fit.values, t[i], value);
+            for (std::size_t r = 0; r < k; ++r)
+                for (std::size_t c = 0; c < k; ++c) a[r][c] += g[r] * g[c] / (sigma[i] * sigma[i]);
+        }
+        for (std::size_t r = 0; r < k; ++r) a[r][k + r] = 1.0;
+        for (std::size_t c = 0; c < k; ++c) {
+            const double pivot = a[c][c];
+            for (double& v : a[c]) v /= pivot;
+            for (std::size_t r = 0; r < k; ++r)
+                if (r != c) {
+                    const double f = a[r][c];
+                    for (std::size_t m = 0; m < 2 * k; ++m) a[r][m] -= f * a[c][m];
+                }
+        }
+        const double chi2 = chi_square(model, fit.values, t, y, sigma);
+        EXPECT_NEAR(fit.chi2, chi2, 1e-9 * chi2) << model;
+        for (std::size_t r = 0; r < k; ++r) {
+            const double error = std::sqrt(a[r][k + r]);
+            EXPECT_NEAR(fit.errors[r], error, 1e-4 * error) << model << " parameter " << r;
+            for (const double step : {-0.01, 0.01}) {
+                std::vector<double> moved = fit.values;
+                moved[r] += step * error;
+                // A step of 0.01 σ from the minimum raises χ² by 1e-4 (quadratically); from a point
+                // 0.01 σ off the minimum it could lower it by as much.
+                EXPECT_GT(chi_square(model, moved, t, y, sigma), chi2 + 0.5e-4) << model << " parameter " << r;
+            }
+        }
+    }
+    gsl_rng_free(rng);
+}
+
 TEST(Fit, AWindowWithoutEnoughPointsIsRefused) {
     EXPECT_THROW(analysis::fit_model("power", {1, 2, 3}, {1, 0.5, 0.3}, {0.1, 0.1, 0.1}, 5, 9), analysis::InputError);
 }
