@@ -2,7 +2,11 @@
 // Stillinger). It must reach φ exactly (the box is the run's), leave no pair closer than 1 d, be
 // disordered by the global Q6 (FCC 0.575; a fluid of 500 spheres gives about 0.05), and hand the
 // engine a state it runs from without overlaps.
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "compressed_start.hpp"
 #include "helpers.hpp"
@@ -22,11 +26,13 @@ double closest_pair(const std::vector<edmd::Vec3>& r, double L) {
     return closest;
 }
 
-double global_q6(const std::vector<edmd::Vec3>& r, double L) {
+std::vector<analysis::Point> as_points(const std::vector<edmd::Vec3>& r) {
     std::vector<analysis::Point> points;
     for (const auto& p : r) points.push_back({p.x, p.y, p.z});
-    return analysis::steinhardt_q6(points, {L, 0.0});
+    return points;
 }
+
+double global_q6(const std::vector<edmd::Vec3>& r, double L) { return analysis::steinhardt_q6(as_points(r), {L, 0.0}); }
 
 }  // namespace
 
@@ -77,4 +83,29 @@ TEST(CompressedStart, SameSeedSameStateOtherSeedOtherState) {
         EXPECT_EQ(a.velocities[i].z, b.velocities[i].z);
     }
     EXPECT_NE(a.positions[0].x, c.positions[0].x);
+}
+
+// ten Wolde–Frenkel solid-like spheres (a solid bond: q6 vectors' dot product > 0.7; a solid
+// sphere: at least 7 of them) tell a dense fluid from a crystal where the global Q6 is only a
+// mean: the compressed fluid at phi = 0.56 holds almost no solid spheres, the FCC lattice at
+// the same density with every sphere displaced by 0.05 d (thermal-like noise) holds nearly only
+// solid ones. The bounds, 2 % and 90 %, are far from both (measured: 0 of 500 and 500 of 500);
+// a rule that counts a sphere solid with 3 bonds instead of 7 reads 6 % of the fluid as solid.
+TEST(CompressedStart, HoldsNoSolidLikeSpheresWhereADisplacedLatticeIsSolid) {
+    auto config = test::make_config(500, 0.56, 1.0, 0.0, 7);
+    config.start = "compressed";
+    const double L = config.box_length();
+    const edmd::InitialState fluid = edmd::make_initial_state(config);
+    const double fluid_fraction = analysis::crystal_fraction(as_points(fluid.positions), {L, 0.0});
+    config.start = "fcc";
+    edmd::InitialState lattice = edmd::make_initial_state(config);
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 11);
+    for (auto& p : lattice.positions)
+        for (int a = 0; a < 3; ++a) p[a] = std::fmod(p[a] + gsl_ran_gaussian(rng, 0.05 / std::sqrt(3.0)) + L, L);
+    gsl_rng_free(rng);
+    const double lattice_fraction = analysis::crystal_fraction(as_points(lattice.positions), {L, 0.0});
+    std::printf("solid-like fraction: compressed fluid %.4f, displaced FCC %.4f\n", fluid_fraction, lattice_fraction);
+    EXPECT_LT(fluid_fraction, 0.02);
+    EXPECT_GT(lattice_fraction, 0.9);
 }
