@@ -21,6 +21,7 @@ add_subdirectory(common)
 add_subdirectory(engine)
 add_subdirectory(analysis)
 add_subdirectory(study)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

@@ -273,10 +273,6 @@ void validate(const RunConfig& config, const std::string& source) {
         fail(source, "[system] packing_fraction = " + format_real(config.packing_fraction) +
                          " is beyond what the compressed start reaches (at most 0.62: growth jams near random close "
                          "packing, 0.64)");
-    if (config.start == "compressed" && config.particles > 20000)
-        fail(source, "[system] particles = " + std::to_string(config.particles) +
-                         " is more than the compressed start handles (at most 20000: its growth predicts each "
-                         "collision against every sphere)");
     // The cell list needs at least 3 cells of width >= d along each edge.
     if (config.box_length() < 3.0)
         fail(source, "[system] particles = " + std::to_string(config.particles) +

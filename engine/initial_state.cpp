@@ -56,19 +56,15 @@ std::vector<Vec3> with_temperature_and_flow(std::vector<Vec3> u, const std::vect
     return u;
 }
 
-InitialState make_initial_state(const RunConfig& config) {
+InitialState make_initial_state(const RunConfig& config, const std::function<void(double)>& growth_progress) {
     InitialState state;
     const double L = config.box_length();
     const auto seed = static_cast<unsigned long>(config.seed);
-    if (config.start == "compressed") {
-        CompressedState grown = compressed_start(static_cast<int>(config.particles),
-                                                 {L, config.growth_rate, config.temperature, seed});
-        state.positions = std::move(grown.positions);
-        state.velocities = with_temperature_and_flow(std::move(grown.velocities), state.positions, L,
-                                                     config.shear_rate, config.temperature);
-        return state;
-    }
-    state.positions = fcc_positions(static_cast<int>(config.particles), L);
+    const int particles = static_cast<int>(config.particles);
+    if (config.start == "compressed")
+        state.positions = compressed_start(particles, {L, config.growth_rate, config.temperature, seed, growth_progress}).positions;
+    else
+        state.positions = fcc_positions(particles, L);
     state.velocities = initial_velocities(state.positions, L, config.shear_rate, config.temperature, seed);
     return state;
 }

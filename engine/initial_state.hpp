@@ -4,6 +4,7 @@
 // shear flow when there is one.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "config.hpp"
@@ -30,7 +31,8 @@ std::vector<Vec3> initial_velocities(const std::vector<Vec3>& positions, double 
 std::vector<Vec3> with_temperature_and_flow(std::vector<Vec3> u, const std::vector<Vec3>& positions,
                                             double box_length, double shear_rate, double temperature);
 
-InitialState make_initial_state(const RunConfig& config);
+// `growth_progress` is handed to the compressed start (see Compression::progress).
+InitialState make_initial_state(const RunConfig& config, const std::function<void(double)>& growth_progress = {});
 Dynamics make_dynamics(const RunConfig& config);
 
 // Temperature from fluctuating velocities with 3(N − 1) degrees of freedom (Σ Δu = 0 is conserved).

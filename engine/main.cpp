@@ -61,12 +61,13 @@ void print_summary(const std::string& output_path, const edmd::RunConfig& config
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     std::fprintf(stderr,
-                 "edsim: %s: N=%lld phi=%.4g e=%.4g shear=%.4g: %lld collisions in %.2f s (%.3g /s; production %.3g /s), "
-                 "T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB\n",
+                 "edsim: %s: N=%lld phi=%.4g e=%.4g shear=%.4g: %lld collisions in %.2f s (%.3g /s; production %.3g /s; "
+                 "start %.2f s), T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB\n",
                  output_path.c_str(), static_cast<long long>(config.particles), config.packing_fraction,
                  config.restitution, config.shear_rate, static_cast<long long>(run.counters.collisions),
                  run.wall_seconds, static_cast<double>(run.counters.collisions) / run.wall_seconds,
                  run.production_wall_seconds > 0 ? static_cast<double>(run.production_collisions) / run.production_wall_seconds : 0.0,
+                 run.start_wall_seconds,
                  averages.temperature, static_cast<long long>(run.counters.overlaps), run.counters.max_overlap,
                  usage.ru_maxrss);
 }
@@ -95,11 +96,14 @@ int run_command(const RunRequest& request) {
                                     config.equilibration_collisions() + config.production_collisions(),
                                     isatty(STDERR_FILENO) != 0);
     edmd::ProgressFn progress;
-    if (!request.quiet)
+    edmd::StartProgressFn start_progress;
+    if (!request.quiet) {
         progress = [&](std::int64_t done, std::int64_t, double seconds) { reporter.update(done, seconds); };
+        start_progress = [&](double phi, double seconds) { reporter.start(phi, config.packing_fraction, seconds); };
+    }
     edmd::RunResult run;
     try {
-        run = edmd::execute_run(config, progress, checkpoints);
+        run = edmd::execute_run(config, progress, checkpoints, start_progress);
     } catch (const edmd::SimulationError&) {
         reporter.finish();
         // A failed run is a result, not an unfinished one: its checkpoint would only lead the
@@ -169,8 +173,11 @@ int main(int argc, char** argv) {
                          : "");
         return status::write_failed;
     } catch (const edmd::Interrupted& e) {
-        std::fprintf(stderr, "\nedsim: %s; continue with: edsim run %s -o %s --resume\n", e.what(),
-                     request.config_path.c_str(), request.output_path.c_str());
+        if (std::filesystem::exists(request.output_path + ".checkpoint"))
+            std::fprintf(stderr, "\nedsim: %s; continue with: edsim run %s -o %s --resume\n", e.what(),
+                         request.config_path.c_str(), request.output_path.c_str());
+        else
+            std::fprintf(stderr, "\nedsim: %s; nothing was saved yet: run it again to start afresh\n", e.what());
         return status::interrupted;
     } catch (const edmd::SimulationError& e) {
         std::fprintf(stderr, "\nedsim: the run failed: %s\n", e.what());

@@ -47,7 +47,27 @@ void ProgressReporter::update(std::int64_t done, double seconds) {
     const double slowdown = rate > 0 && best_rate_ > 0 ? best_rate_ / rate : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
     const double percent = total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;
-    const std::string line = describe(run_name_, phase, percent, rate, eta, slowdown);
+    print(describe(run_name_, phase, percent, rate, eta, slowdown));
+    last_phase_ = phase;
+    last_line_seconds_ = seconds;
+    if (!terminal_ || span >= interval_ || last_done_ == 0) {
+        last_done_ = done;
+        last_seconds_ = seconds;
+    }
+}
+
+void ProgressReporter::start(double packing_fraction, double target, double seconds) {
+    const bool first = last_phase_ != "start";
+    if (!terminal_ && !first && seconds - last_line_seconds_ < interval_) return;
+    char text[256];
+    std::snprintf(text, sizeof text, "%s: compressed start, phi = %.4f of %.4f after %.0f s", run_name_.c_str(),
+                  packing_fraction, target, seconds);
+    print(text);
+    last_phase_ = "start";
+    last_line_seconds_ = seconds;
+}
+
+void ProgressReporter::print(const std::string& line) {
     if (terminal_) {
         std::fprintf(stderr, "\redsim: %s   ", line.c_str());
         drew_ = true;
@@ -55,12 +75,6 @@ void ProgressReporter::update(std::int64_t done, double seconds) {
         std::fprintf(stderr, "edsim: %s\n", line.c_str());
     }
     std::fflush(stderr);
-    last_phase_ = phase;
-    last_line_seconds_ = seconds;
-    if (!terminal_ || span >= interval_ || last_done_ == 0) {
-        last_done_ = done;
-        last_seconds_ = seconds;
-    }
 }
 
 void ProgressReporter::finish() {

@@ -18,6 +18,8 @@ public:
                      double interval_seconds = 30.0);
     // Called often (every few thousand collisions) with the collisions done and the wall seconds.
     void update(std::int64_t done, double seconds);
+    // Called during the compressed start with the packing fraction reached so far, of `target`.
+    void start(double packing_fraction, double target, double seconds);
     // Ends a redrawn terminal line.
     void finish();
 
@@ -26,6 +28,8 @@ public:
                                 double eta_seconds, double slowdown);
 
 private:
+    void print(const std::string& line);
+
     std::string run_name_;
     std::int64_t equilibration_, total_;
     bool terminal_;

@@ -66,7 +66,8 @@ void transfer_frames(StateReader& in, std::vector<Snapshot>& frames) {
 
 }  // namespace
 
-RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints) {
+RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
+                      const StartProgressFn& start_progress) {
     const auto started = std::chrono::steady_clock::now();
     double seconds_before = 0.0;  // wall time of the runs this one resumes
     const auto seconds = [&] {
@@ -78,7 +79,12 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     run.production_collisions = config.production_collisions();
     const std::int64_t total = run.equilibration_collisions + run.production_collisions;
 
-    InitialState start = make_initial_state(config);
+    InitialState start = make_initial_state(config, [&](double packing_fraction) {
+        if (checkpoints.stop_requested && *checkpoints.stop_requested)
+            throw Interrupted("stopped on request while making the compressed start");
+        if (start_progress) start_progress(packing_fraction, seconds());
+    });
+    run.start_wall_seconds = seconds() - seconds_before;
     Simulation sim(make_dynamics(config), std::move(start.positions), std::move(start.velocities));
     const int n = sim.size();
     std::optional<ExactCorrelator> exact;

@@ -51,10 +51,15 @@ struct RunResult {
     // Wall seconds of the production phase alone: its collision rate is that of the fluid the
     // config asks for, free of the set-up and of melting the lattice.
     double production_wall_seconds = 0.0;
+    // Wall seconds spent making the start (the compressed start's growth, or the lattice) in this
+    // process: a resumed run makes its start again before it restores the checkpoint.
+    double start_wall_seconds = 0.0;
 };
 
 // Progress reports: collisions done, collisions in total, wall seconds so far.
 using ProgressFn = std::function<void(std::int64_t done, std::int64_t total, double seconds)>;
+// Progress of the compressed start's growth: the packing fraction reached, wall seconds so far.
+using StartProgressFn = std::function<void(double packing_fraction, double seconds)>;
 
 // The system at time t >= sim.time() (extrapolated along the flights); with particles = false only
 // the totals (energy, momenta), which is all the start and the start of production need.
@@ -75,7 +80,9 @@ struct Interrupted : std::runtime_error {
 
 // Throws SimulationError when the dynamics fail (overlap, collapse), CheckpointError when the
 // checkpoint to resume from is missing or bad, Interrupted when stopped on request.
-RunResult execute_run(const RunConfig& config, const ProgressFn& progress = {}, const CheckpointPolicy& checkpoints = {});
+// A stop requested during the start (before any checkpoint exists) throws Interrupted too.
+RunResult execute_run(const RunConfig& config, const ProgressFn& progress = {}, const CheckpointPolicy& checkpoints = {},
+                      const StartProgressFn& start_progress = {});
 
 // Averages derived from the production sums, in the paper's units.
 struct ProductionAverages {

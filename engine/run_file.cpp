@@ -179,6 +179,7 @@ void write_parameters(hid_t file, const RunResult& run) {
     h5::write_scalar(counters, "collisions_per_second",
                      run.wall_seconds > 0 ? static_cast<double>(c.collisions) / run.wall_seconds : 0.0, "1/s");
     h5::write_scalar(counters, "production_wall_time", run.production_wall_seconds, "s");
+    h5::write_scalar(counters, "start_wall_time", run.start_wall_seconds, "s");
 }
 
 void write_observables(hid_t file, const RunResult& run) {

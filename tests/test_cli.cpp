@@ -84,13 +84,13 @@ std::string read_bytes(const fs::path& path) {
     return s.str();
 }
 
-// Run files of identical runs agree byte for byte once the three wall-clock datasets are blanked.
+// Run files of identical runs agree byte for byte once the four wall-clock datasets are blanked.
 void expect_same_run_file(const fs::path& a_path, const fs::path& b_path) {
     std::string a = read_bytes(a_path), b = read_bytes(b_path);
     ASSERT_EQ(a.size(), b.size());
     const auto file = common::h5::open_file(a_path.string());
     for (const char* name : {"/parameters/counters/wall_time", "/parameters/counters/collisions_per_second",
-                             "/parameters/counters/production_wall_time"}) {
+                             "/parameters/counters/production_wall_time", "/parameters/counters/start_wall_time"}) {
         const haddr_t at = common::h5::dataset_offset(file, name);
         ASSERT_NE(at, HADDR_UNDEF) << name;
         a.replace(at, 8, 8, '\0');

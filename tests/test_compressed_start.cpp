@@ -9,12 +9,14 @@
 #include <cmath>
 
 #include "compressed_start.hpp"
+#include "growth_oracle.hpp"
 #include "helpers.hpp"
 #include "initial_state.hpp"
 #include "order.hpp"
 
 namespace {
 
+// The closest pair by brute force (small N).
 double closest_pair(const std::vector<edmd::Vec3>& r, double L) {
     double closest = INFINITY;
     for (std::size_t i = 0; i < r.size(); ++i)
@@ -23,6 +25,34 @@ double closest_pair(const std::vector<edmd::Vec3>& r, double L) {
             for (int a = 0; a < 3; ++a) d[a] -= L * std::nearbyint(d[a] / L);
             closest = std::min(closest, edmd::norm(d));
         }
+    return closest;
+}
+
+// The closest pair of a large system: centres binned in cubes at least 1.1 d wide (so any pair
+// closer than 1.1 d sits in neighbouring cubes), each pair within the 27 cubes looked at once.
+// Returns 1.1 when no pair is closer.
+double closest_pair_binned(const std::vector<edmd::Vec3>& r, double L) {
+    const int n = static_cast<int>(L / 1.1);
+    const double w = L / n;
+    std::vector<std::vector<int>> bins(static_cast<std::size_t>(n) * n * n);
+    auto bin_of = [&](int x, int y, int z) -> std::vector<int>& {
+        return bins[static_cast<std::size_t>(((z + n) % n * n + (y + n) % n) * n + (x + n) % n)];
+    };
+    for (int i = 0; i < static_cast<int>(r.size()); ++i)
+        bin_of(static_cast<int>(r[i].x / w), static_cast<int>(r[i].y / w), static_cast<int>(r[i].z / w)).push_back(i);
+    double closest = 1.1;
+    for (int i = 0; i < static_cast<int>(r.size()); ++i) {
+        const int x = static_cast<int>(r[i].x / w), y = static_cast<int>(r[i].y / w), z = static_cast<int>(r[i].z / w);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    for (const int j : bin_of(x + dx, y + dy, z + dz)) {
+                        if (j <= i) continue;
+                        edmd::Vec3 d = r[i] - r[j];
+                        for (int a = 0; a < 3; ++a) d[a] -= L * std::nearbyint(d[a] / L);
+                        closest = std::min(closest, edmd::norm(d));
+                    }
+    }
     return closest;
 }
 
@@ -108,4 +138,47 @@ TEST(CompressedStart, HoldsNoSolidLikeSpheresWhereADisplacedLatticeIsSolid) {
     std::printf("solid-like fraction: compressed fluid %.4f, displaced FCC %.4f\n", fluid_fraction, lattice_fraction);
     EXPECT_LT(fluid_fraction, 0.02);
     EXPECT_GT(lattice_fraction, 0.9);
+}
+
+// The cell-list growth against the brute-force one (tests/growth_oracle.hpp) from the same random
+// start: the same collisions in the same order, so the same count and the same positions up to the
+// round-off that the two ways of taking an image leave (amplified by the chaos of a few hundred
+// collisions: measured 1e-14 to 1e-13 d). The fast growth (0.5 d/τ) heats the spheres past the 10 %
+// rescaling threshold several times, so the rescaling is compared too. Two box sizes: 20 spheres
+// at φ = 0.5 have 2 cells per side (the nearest-image path), 150 have 5 (the cell-shift path).
+TEST(CompressedStart, CellListGrowthFollowsTheBruteForceGrowth) {
+    for (const int n : {20, 150}) {
+        const double phi0 = 0.25, phi = 0.50, box = std::cbrt(n * M_PI / (6.0 * phi));
+        const double sigma0 = std::cbrt(phi0 / phi);
+        gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+        gsl_rng_set(rng, 5);
+        std::vector<edmd::Vec3> r, v;
+        while (static_cast<int>(r.size()) < n) {  // random sequential addition at sigma0
+            const edmd::Vec3 p{box * gsl_rng_uniform(rng), box * gsl_rng_uniform(rng), box * gsl_rng_uniform(rng)};
+            bool free = true;
+            for (const auto& q : r) {
+                edmd::Vec3 d = p - q;
+                for (int a = 0; a < 3; ++a) d[a] -= box * std::nearbyint(d[a] / box);
+                free = free && edmd::norm(d) >= sigma0;
+            }
+            if (free) r.push_back(p);
+        }
+        for (int i = 0; i < n; ++i)
+            v.push_back({gsl_ran_gaussian(rng, 1.0), gsl_ran_gaussian(rng, 1.0), gsl_ran_gaussian(rng, 1.0)});
+        gsl_rng_free(rng);
+        const double rate = 0.5, temperature = 1.0;
+        const auto fast = edmd::grow_spheres(r, v, box, sigma0, rate, 1.0, temperature, 1000000);
+        const auto oracle = test::grow_by_brute_force(r, v, box, sigma0, rate, 1.0, temperature);
+        ASSERT_GT(oracle.collisions, 5 * n) << "the comparison needs a few collisions per sphere";
+        EXPECT_EQ(fast.collisions, oracle.collisions) << "N = " << n;
+        double worst = 0.0;
+        for (int i = 0; i < n; ++i) {
+            edmd::Vec3 d = fast.positions[i] - oracle.positions[i];
+            for (int a = 0; a < 3; ++a) d[a] -= box * std::nearbyint(d[a] / box);
+            worst = std::max(worst, edmd::norm(d));
+        }
+        EXPECT_LT(worst, 1e-9) << "N = " << n << ", " << oracle.collisions << " collisions";
+        std::printf("N = %d: %lld collisions, largest position difference %.2g d\n", n,
+                    static_cast<long long>(oracle.collisions), worst);
+    }
 }

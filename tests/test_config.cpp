@@ -66,7 +66,6 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
         {"[sample]\ncorrelator = \"fast\"\n", "[sample] correlator = \"fast\" is not allowed"},
         {"[sample]\nmultitau_points = 15\n", "[sample] multitau_points = 15 must be a multiple"},
         {"[system]\nstart = \"compressed\"\npacking_fraction = 0.65\n", "beyond what the compressed start reaches"},
-        {"[system]\nstart = \"compressed\"\nparticles = 40000\n", "more than the compressed start handles"},
         {"[system]\ngrowth_rate = 0\n", "[system] growth_rate = 0.0 is outside the allowed range (0, 1]"},
     };
     for (const auto& c : cases) {
