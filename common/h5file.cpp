@@ -250,6 +250,120 @@ std::string read_string_attribute(hid_t object, const std::string& name) {
     return text;
 }
 
+namespace {
+
+H5I_type_t object_type(hid_t parent, const std::string& path) {
+    if (!exists(parent, path)) return H5I_BADID;
+    const hid_t object = H5Oopen(parent, path.c_str(), H5P_DEFAULT);
+    if (object < 0) return H5I_BADID;  // a dangling soft or external link
+    const H5I_type_t type = H5Iget_type(object);
+    H5Oclose(object);
+    return type;
+}
+
+}  // namespace
+
+bool is_group(hid_t parent, const std::string& path) { return object_type(parent, path) == H5I_GROUP; }
+
+bool is_dataset(hid_t parent, const std::string& path) { return object_type(parent, path) == H5I_DATASET; }
+
+std::vector<std::string> children(hid_t parent, const std::string& path) {
+    const Handle group = open_group(parent, path);
+    H5G_info_t info{};
+    check_status(H5Gget_info(group, &info), "list group " + path);
+    std::vector<std::string> names;
+    for (hsize_t k = 0; k < info.nlinks; ++k) {
+        const ssize_t length =
+            H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+        if (length < 0) throw Error("HDF5: cannot list group " + path);
+        std::string name(static_cast<std::size_t>(length) + 1, '\0');
+        H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(), H5P_DEFAULT);
+        name.resize(static_cast<std::size_t>(length));
+        names.push_back(name);
+    }
+    return names;
+}
+
+std::vector<hsize_t> shape(hid_t parent, const std::string& name) {
+    if (!is_dataset(parent, name)) throw Error("dataset " + name + " is missing");
+    const Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+    const Handle space(check(H5Dget_space(set), "read the shape of " + name), H5Sclose);
+    const int rank = H5Sget_simple_extent_ndims(space);
+    if (rank < 0) throw Error("HDF5: cannot read the shape of " + name);
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    if (rank > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+    return dims;
+}
+
+std::vector<double> read_doubles_row(hid_t parent, const std::string& name, hsize_t index) {
+    const std::vector<hsize_t> dims = shape(parent, name);
+    if (dims.empty() || index >= dims[0])
+        throw Error("dataset " + name + " has no row " + std::to_string(index));
+    const Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+    const Handle type(check(H5Dget_type(set), "read the type of " + name), H5Tclose);
+    const H5T_class_t kind = H5Tget_class(type);
+    if (kind != H5T_FLOAT && kind != H5T_INTEGER) throw Error("dataset " + name + " is not numeric");
+    std::vector<hsize_t> start(dims.size(), 0), count = dims;
+    start[0] = index;
+    count[0] = 1;
+    std::size_t values = 1;
+    for (std::size_t k = 1; k < dims.size(); ++k) values *= dims[k];
+    std::vector<double> out(values);
+    const Handle file_space(check(H5Dget_space(set), "read the shape of " + name), H5Sclose);
+    check_status(H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+                 "select row " + std::to_string(index) + " of " + name);
+    const Handle memory_space = make_space({static_cast<hsize_t>(values)});
+    if (values > 0)
+        check_status(H5Dread(set, H5T_NATIVE_DOUBLE, memory_space, file_space, H5P_DEFAULT, out.data()),
+                     "read row " + std::to_string(index) + " of " + name);
+    return out;
+}
+
+bool has_attribute(hid_t object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
+
+std::vector<double> read_doubles_attribute(hid_t object, const std::string& name) {
+    const Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
+    const Handle type(check(H5Aget_type(attr), "read the type of attribute " + name), H5Tclose);
+    const H5T_class_t kind = H5Tget_class(type);
+    if (kind != H5T_FLOAT && kind != H5T_INTEGER) throw Error("attribute " + name + " is not numeric");
+    const Handle space(check(H5Aget_space(attr), "read the shape of attribute " + name), H5Sclose);
+    const hssize_t count = H5Sget_simple_extent_npoints(space);
+    if (count < 0) throw Error("HDF5: cannot read the shape of attribute " + name);
+    std::vector<double> out(static_cast<std::size_t>(count));
+    if (count > 0) check_status(H5Aread(attr, H5T_NATIVE_DOUBLE, out.data()), "read attribute " + name);
+    return out;
+}
+
+std::vector<std::string> read_strings_attribute(hid_t object, const std::string& name) {
+    const Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
+    const Handle type(check(H5Aget_type(attr), "read the type of attribute " + name), H5Tclose);
+    if (H5Tget_class(type) != H5T_STRING) throw Error("attribute " + name + " is not text");
+    const Handle space(check(H5Aget_space(attr), "read the shape of attribute " + name), H5Sclose);
+    const hssize_t count = H5Sget_simple_extent_npoints(space);
+    if (count < 0) throw Error("HDF5: cannot read the shape of attribute " + name);
+    std::vector<std::string> out;
+    if (H5Tis_variable_str(type) > 0) {
+        const Handle memory(check(H5Tcopy(H5T_C_S1), "copy the string type"), H5Tclose);
+        check_status(H5Tset_size(memory, H5T_VARIABLE), "size a string type");
+        // HDF5 converts no strings between ASCII and UTF-8 (h5py writes UTF-8): read them as stored.
+        check_status(H5Tset_cset(memory, H5Tget_cset(type)), "set the character set of a string type");
+        std::vector<char*> texts(static_cast<std::size_t>(count), nullptr);
+        check_status(H5Aread(attr, memory, texts.data()), "read attribute " + name);
+        for (const char* t : texts) out.emplace_back(t ? t : "");
+        H5Dvlen_reclaim(memory, space, H5P_DEFAULT, texts.data());
+        return out;
+    }
+    const std::size_t width = H5Tget_size(type);
+    std::string packed(width * static_cast<std::size_t>(count), '\0');
+    if (!packed.empty()) check_status(H5Aread(attr, type, packed.data()), "read attribute " + name);
+    for (hssize_t k = 0; k < count; ++k) {
+        std::string text = packed.substr(static_cast<std::size_t>(k) * width, width);
+        while (!text.empty() && (text.back() == '\0' || text.back() == ' ')) text.pop_back();
+        out.push_back(text);
+    }
+    return out;
+}
+
 haddr_t dataset_offset(hid_t parent, const std::string& name) {
     const Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
     return H5Dget_offset(set);

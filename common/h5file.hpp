@@ -70,6 +70,23 @@ std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name, std
 std::string read_string(hid_t parent, const std::string& name);
 std::string read_string_attribute(hid_t object, const std::string& name);
 
+// For readers of files other programs wrote (H5MD from h5py, MDAnalysis, ...), which may hold
+// single precision, variable-length strings and elements that are either groups or datasets.
+bool is_group(hid_t parent, const std::string& path);
+bool is_dataset(hid_t parent, const std::string& path);
+// The names of the links directly under the group `path`, in name order.
+std::vector<std::string> children(hid_t parent, const std::string& path);
+// The shape of a dataset (empty for a scalar), without reading it.
+std::vector<hsize_t> shape(hid_t parent, const std::string& name);
+// Row `index` of a dataset along its first dimension (a [F][N][3] dataset gives frame `index` as
+// N×3 values), converted to double; reads only that row, however large the dataset.
+std::vector<double> read_doubles_row(hid_t parent, const std::string& name, hsize_t index);
+bool has_attribute(hid_t object, const std::string& name);
+// Every value of a numeric attribute, converted to double.
+std::vector<double> read_doubles_attribute(hid_t object, const std::string& name);
+// Every string of a text attribute, fixed or variable length (h5py writes the latter).
+std::vector<std::string> read_strings_attribute(hid_t object, const std::string& name);
+
 // Byte offset of a contiguous dataset inside its file (for tests that locate a dataset's bytes).
 haddr_t dataset_offset(hid_t parent, const std::string& name);
 

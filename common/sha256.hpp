@@ -10,4 +10,8 @@ namespace common {
 
 std::string sha256_hex(std::string_view data);
 
+// The SHA-256 of a file's bytes, read in pieces (a start file may be a run file of gigabytes);
+// throws std::runtime_error when the file cannot be read.
+std::string sha256_file_hex(const std::string& path);
+
 }  // namespace common
