@@ -1,4 +1,5 @@
 #include "config.hpp"
+#include "start_file.hpp"
 #include "tuning.hpp"
 
 // GCC 12 warns wrongly about std::string concatenation here (GCC bug 105651, fixed in GCC 13).
@@ -6,6 +7,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +32,8 @@ struct KeySpec {
     double lo, hi;        // allowed range for numbers
     bool lo_open, hi_open;
     std::vector<std::string> choices;  // allowed values for text keys
+    const char* free_text = nullptr;   // a text key without choices: what it may hold, for `edsim keys`
+    bool file_start_only = false;      // a key of start = "file", refused and left out of the text otherwise
 };
 
 constexpr double inf = std::numeric_limits<double>::infinity();
@@ -40,8 +44,14 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::particles, 32, 1e8, false, false, {}},
         {"system", "packing_fraction", "1", "packing fraction phi = N pi d^3 / (6 V)",
          &RunConfig::packing_fraction, 1e-3, 0.7, false, false, {}},
-        {"system", "start", "-", "initial positions: fcc = face-centred cubic lattice; compressed = random at phi <= 0.25, grown to phi (Lubachevsky-Stillinger)",
-         &RunConfig::start, 0, 0, false, false, {"fcc", "compressed"}},
+        {"system", "start", "-", "initial positions: fcc = face-centred cubic lattice; compressed = random at phi <= 0.25, grown to phi (Lubachevsky-Stillinger); file = a frame of start_file, whose N, phi and (when it holds velocities) temperature the run takes",
+         &RunConfig::start, 0, 0, false, false, {"fcc", "compressed", "file"}},
+        {"system", "start_file", "-", "start = file: the H5MD or XYZ file to start from; a relative path is found from the config's folder",
+         &RunConfig::start_file, 0, 0, false, false, {}, "a path", true},
+        {"system", "start_frame", "1", "start = file: which frame of start_file; 0 = the first, -1 = the last, -k = the k-th from the end",
+         &RunConfig::start_frame, -1e9, 1e9, false, false, {}, nullptr, true},
+        {"system", "start_file_sha256", "-", "start = file: SHA-256 of start_file, which edsim writes into the canonical config; when stated, the file must have it",
+         &RunConfig::start_file_sha256, 0, 0, false, false, {}, "64 hex digits, or empty", true},
         {"system", "growth_rate", "d/tau", "compressed start: rate at which the diameters grow; slower gives a more relaxed packing",
          &RunConfig::growth_rate, 0, 1, true, false, {}},
         {"system", "temperature", "m d^2/tau^2", "initial temperature T0 (velocities rescaled to it exactly)",
@@ -100,6 +110,7 @@ std::string format_real(double value) {
 }
 
 std::string format_range(const KeySpec& spec) {
+    if (spec.free_text != nullptr) return spec.free_text;
     if (!spec.choices.empty()) {
         std::string s;
         for (const auto& c : spec.choices) s += (s.empty() ? "" : ", ") + ("\"" + c + "\"");
@@ -158,7 +169,7 @@ void read_key(RunConfig& config, const KeySpec& spec, const toml::node& node, co
             } else {
                 auto value = node.value<std::string>();
                 bool ok = value.has_value();
-                if (ok) {
+                if (ok && spec.free_text == nullptr) {
                     ok = false;
                     for (const auto& c : spec.choices) ok = ok || (*value == c);
                 }
@@ -171,13 +182,33 @@ void read_key(RunConfig& config, const KeySpec& spec, const toml::node& node, co
         spec.field);
 }
 
+// A TOML basic string: quotes, backslashes and control characters escaped, so that any path reads
+// back as itself.
+std::string toml_string(const std::string& text) {
+    std::string out = "\"";
+    for (const char c : text) {
+        const auto byte = static_cast<unsigned char>(c);
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if (byte < 32 || byte == 127) {
+            char escaped[8];
+            std::snprintf(escaped, sizeof escaped, "\\u%04X", byte);
+            out += escaped;
+        } else {
+            out += c;
+        }
+    }
+    return out + "\"";
+}
+
 std::string value_text(const RunConfig& config, const KeySpec& spec) {
     return std::visit(
         [&](auto member) -> std::string {
             using Field = std::remove_cvref_t<decltype(config.*member)>;
             if constexpr (std::is_same_v<Field, double>) return format_real(config.*member);
             else if constexpr (std::is_same_v<Field, std::int64_t>) return std::to_string(config.*member);
-            else return "\"" + config.*member + "\"";
+            else return toml_string(config.*member);
         },
         spec.field);
 }
@@ -185,6 +216,7 @@ std::string value_text(const RunConfig& config, const KeySpec& spec) {
 }  // namespace
 
 double RunConfig::box_length() const {
+    if (start_box_length > 0.0) return start_box_length;
     return std::cbrt(static_cast<double>(particles) * std::numbers::pi / (6.0 * packing_fraction));
 }
 
@@ -344,7 +376,7 @@ std::string quoted_line(const std::string& text, std::size_t number) {
 
 }  // namespace
 
-RunConfig parse_config(const std::string& toml_text, const std::string& source) {
+RunConfig parse_config(const std::string& toml_text, const std::string& source, const std::string& folder) {
     toml::table root;
     try {
         root = toml::parse(toml_text, source);
@@ -355,6 +387,7 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source) 
                          "): " + std::string(error.description()));
     }
     RunConfig config;
+    std::vector<const KeySpec*> stated;
     for (const auto& [section_key, section_node] : root) {
         const std::string section(section_key.str());
         const toml::table* table = section_node.as_table();
@@ -374,7 +407,21 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source) 
                                  section + "] are " + known);
             }
             read_key(config, *found, node, source);
+            stated.push_back(found);
         }
+    }
+    auto was_stated = [&](const char* name) {
+        return std::any_of(stated.begin(), stated.end(), [&](const KeySpec* s) { return std::string(s->name) == name; });
+    };
+    if (config.start == "file") {
+        // N, φ and T0 come from the file; the config may state them only in agreement with it.
+        resolve_file_start(config, {was_stated("particles"), was_stated("packing_fraction"), was_stated("temperature")},
+                           source, folder);
+    } else {
+        for (const KeySpec* spec : stated)
+            if (spec->file_start_only)
+                fail(source, key_name(*spec) + " is read only with [system] start = \"file\" (start is \"" +
+                                 config.start + "\")");
     }
     validate(config, source);
     return config;
@@ -393,13 +440,14 @@ RunConfig load_config(const std::string& path) {
     if (!in) throw ConfigError(path + ": cannot open the config file");
     std::ostringstream text;
     text << in.rdbuf();
-    return parse_config(text.str(), path);
+    return parse_config(text.str(), path, std::filesystem::path(path).parent_path().string());
 }
 
 std::string config_text(const RunConfig& config) {
     std::string out;
     std::string section;
     for (const auto& spec : specs()) {
+        if (spec.file_start_only && config.start != "file") continue;
         if (section != spec.section) {
             section = spec.section;
             out += (out.empty() ? "" : "\n") + std::string("[") + section + "]\n";
@@ -415,7 +463,7 @@ const std::vector<KeyDoc>& config_keys() {
         const RunConfig defaults;
         for (const auto& spec : specs())
             out.push_back({spec.section, spec.name, spec.unit, value_text(defaults, spec), format_range(spec),
-                           spec.meaning});
+                           spec.meaning, spec.file_start_only});
         return out;
     }();
     return docs;

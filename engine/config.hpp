@@ -14,7 +14,10 @@ struct RunConfig {
     // [system]
     std::int64_t particles = 500;      // N; the FCC start needs N = 4k³
     double packing_fraction = 0.50;    // φ = N π d³ / (6 V)
-    std::string start = "fcc";         // initial positions: "fcc" or "compressed"
+    std::string start = "fcc";         // initial positions: "fcc", "compressed" or "file"
+    std::string start_file;            // start = "file": the H5MD or XYZ file (relative: to the config's folder)
+    std::int64_t start_frame = -1;     // start = "file": which frame; 0 = first, -1 = last, -k = k-th from last
+    std::string start_file_sha256;     // start = "file": the file's SHA-256, filled in when the config is read
     double growth_rate = 0.05;         // compressed start: dσ/dt of the Lubachevsky–Stillinger growth
     double temperature = 1.0;          // initial temperature T0 (k_B T in units of m, d, τ)
     // [dynamics]
@@ -41,6 +44,10 @@ struct RunConfig {
     std::int64_t multitau_averaging = 2;
 
     // Derived quantities, not keys.
+    std::string start_file_path;  // start_file as found from the config's folder (set by parse_config)
+    // start = "file": the file's box edge (set by parse_config), which box_length() returns, so that
+    // the run's box is the file's bit for bit (cbrt(N π / (6 φ)) misses many edges by an ulp).
+    double start_box_length = 0.0;
     double box_length() const;
     double number_density() const;
     std::int64_t equilibration_collisions() const;
@@ -55,13 +62,17 @@ struct ConfigError : std::runtime_error {
 // One documented key of the config file.
 struct KeyDoc {
     std::string section, name, unit, default_value, allowed, meaning;
+    bool file_start_only = false;  // stated, and written in config_text, only with start = "file"
 };
 
-// Parse and validate a config from TOML text; `source` names it in error messages.
-RunConfig parse_config(const std::string& toml_text, const std::string& source);
+// Parse and validate a config from TOML text; `source` names it in error messages. A relative
+// start_file is found from `folder` ("" = the current directory); load_config passes the config's
+// folder. With start = "file" the file is read and checked here, so `edsim check` refuses it too.
+RunConfig parse_config(const std::string& toml_text, const std::string& source, const std::string& folder = "");
 RunConfig load_config(const std::string& path);
 
-// The canonical text of a config: every key, in table order, with the value in force.
+// The canonical text of a config: every key, in table order, with the value in force; the keys of
+// the file start only with start = "file" (the text of other configs is as it was before them).
 // parse_config(config_text(c)) == c for every valid c.
 std::string config_text(const RunConfig& config);
 

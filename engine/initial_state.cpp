@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "compressed_start.hpp"
+#include "start_file.hpp"
 
 namespace edmd {
 
@@ -60,6 +61,14 @@ InitialState make_initial_state(const RunConfig& config) {
     InitialState state;
     const double L = config.box_length();
     const auto seed = static_cast<unsigned long>(config.seed);
+    if (config.start == "file") {  // the file's velocities as they are, or drawn from the seed
+        StartFrame file = load_file_start(config);
+        state.positions = std::move(file.positions);
+        state.velocities = file.velocities.empty()
+                               ? initial_velocities(state.positions, L, config.shear_rate, config.temperature, seed)
+                               : std::move(file.velocities);
+        return state;
+    }
     if (config.start == "compressed") {
         CompressedState grown = compressed_start(static_cast<int>(config.particles),
                                                  {L, config.growth_rate, config.temperature, seed});

@@ -1,7 +1,8 @@
 // The starting state: an FCC lattice filling the box (the paper's), or a disordered packing grown
 // from random positions (start = "compressed", compressed_start.hpp); Gaussian velocities from the
 // seed, total (fluctuating) momentum removed, rescaled to the temperature asked for, plus the mean
-// shear flow when there is one.
+// shear flow when there is one. Or a frame of a file (start = "file", start_file.hpp), with its
+// own velocities when it has them.
 #pragma once
 
 #include <vector>

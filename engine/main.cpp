@@ -80,7 +80,9 @@ int run_command(const RunRequest& request) {
     const std::string& output_path = request.output_path;
     common::check_input_file(request.config_path, "config");
     const edmd::RunConfig config = edmd::load_config(request.config_path);
-    common::check_output_path(output_path, {request.config_path});
+    std::vector<std::string> inputs = {request.config_path};
+    if (config.start == "file") inputs.push_back(config.start_file_path);  // a run may not write over its start
+    common::check_output_path(output_path, inputs);
     check_config_is_not_written(request.config_path, output_path);
     const common::OutputLock lock(output_path);
     probe_output(output_path);
