@@ -78,13 +78,29 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
 }
 
 TEST(Config, EveryKeyIsDocumented) {
+    edmd::RunConfig file_start;
+    file_start.start = "file";
     for (const auto& k : edmd::config_keys()) {
         EXPECT_FALSE(k.unit.empty()) << k.name;
         EXPECT_FALSE(k.allowed.empty()) << k.name;
         EXPECT_FALSE(k.meaning.empty()) << k.name;
-        EXPECT_NE(edmd::config_text(edmd::RunConfig{}).find(k.name + " = " + k.default_value), std::string::npos)
+        // The keys of a file start appear in the text of file starts only (test_start_file.cpp).
+        const std::string line = k.name + " = " + k.default_value;
+        EXPECT_NE(edmd::config_text(k.file_start_only ? file_start : edmd::RunConfig{}).find(line), std::string::npos)
             << k.name;
+        if (k.file_start_only) {
+            EXPECT_EQ(edmd::config_text(edmd::RunConfig{}).find(k.name + " = "), std::string::npos) << k.name;
+        }
     }
+}
+
+// The keys of start = "file" are refused by other starts, so no config means something it does not do.
+TEST(Config, FileStartKeysNeedAFileStart) {
+    for (const std::string line : {"start_file = \"a.xyz\"", "start_frame = 0", "start_file_sha256 = \"\""}) {
+        const std::string message = error_of("[system]\n" + line + "\n");
+        EXPECT_NE(message.find("is read only with [system] start = \"file\""), std::string::npos) << message;
+    }
+    EXPECT_NE(error_of("[system]\nstart = \"file\"\n").find("needs [system] start_file"), std::string::npos);
 }
 
 // The automatic shell (config.hpp): 2.8 √λ while the state fits in the cache, 4.5 √λ beyond it in
