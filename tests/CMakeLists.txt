@@ -20,6 +20,13 @@ target_link_libraries(cli_tests PRIVATE common GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>")
 add_dependencies(cli_tests edsim)
 gtest_discover_tests(cli_tests PROPERTIES LABELS pipeline)
+# start = "file": restarts from run files, XYZ and H5MD files of other programs, and every refusal.
+add_executable(start_file_tests test_start_file.cpp)
+target_link_libraries(start_file_tests PRIVATE engine common GTest::gtest_main)
+target_compile_definitions(start_file_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>"
+  START_FILES_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/write_start_files.py")
+add_dependencies(start_file_tests edsim)
+gtest_discover_tests(start_file_tests PROPERTIES LABELS pipeline)
 add_test(NAME config_keys_documented
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_keys_doc.sh $<TARGET_FILE:edsim> ${CMAKE_SOURCE_DIR}/engine/README.md)
 set_tests_properties(config_keys_documented PROPERTIES LABELS pipeline)
