@@ -93,8 +93,9 @@ Overlap deepest_overlap(const std::vector<Vec3>& r, double L, double tolerance) 
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dz = -1; dz <= 1; ++dz) {
                     // With m >= 3 the 27 cells are distinct, so each pair is met once (as i < j).
-                    const std::int64_t other = ((static_cast<std::int64_t>((cx + dx + m) % m) * m + (cy + dy + m) % m) * m +
-                                                (cz + dz + m) % m);
+                    const std::int64_t other =
+                        ((static_cast<std::int64_t>((cx + dx + m) % m) * m + (cy + dy + m) % m) * m +
+                         (cz + dz + m) % m);
                     for (std::int64_t k = first[other]; k < first[other + 1]; ++k)
                         if (sorted[k] > i) pair(i, sorted[k]);
                 }
@@ -105,8 +106,8 @@ Overlap deepest_overlap(const std::vector<Vec3>& r, double L, double tolerance) 
 StartFrame checked(StoredFrame stored, const std::string& path, double overlap_tolerance) {
     auto fail = [&](const std::string& what) { throw ConfigError(path + ": " + what); };
     const auto& e = stored.edges;
-    const std::string edges = vector_text(e[0], e[1], e[2]) + ", " + vector_text(e[3], e[4], e[5]) + ", " +
-                              vector_text(e[6], e[7], e[8]);
+    const std::string edges =
+        vector_text(e[0], e[1], e[2]) + ", " + vector_text(e[3], e[4], e[5]) + ", " + vector_text(e[6], e[7], e[8]);
     if (e[1] != 0.0 || e[2] != 0.0 || e[3] != 0.0 || e[5] != 0.0 || e[6] != 0.0 || e[7] != 0.0)
         fail("the box is tilted (edge vectors " + edges +
              "): edsim starts in a cubic box without tilt (a sheared run's Lees-Edwards tilt cannot be continued, "
@@ -126,9 +127,9 @@ StartFrame checked(StoredFrame stored, const std::string& path, double overlap_t
             if (!std::isfinite(c)) fail("sphere " + std::to_string(i) + " has a position that is not a finite number");
             if (c >= 0.0 && c < L) continue;
             if (c < -slack || c > L + slack)
-                fail("sphere " + std::to_string(i) + " at " + vector_text(p.x, p.y, p.z) + " lies outside the box [0, " +
-                     text_of(L) + ") by more than round-off (" + text_of(start_file_tolerance) +
-                     " L): positions must be wrapped into the box");
+                fail("sphere " + std::to_string(i) + " at " + vector_text(p.x, p.y, p.z) +
+                     " lies outside the box [0, " + text_of(L) + ") by more than round-off (" +
+                     text_of(start_file_tolerance) + " L): positions must be wrapped into the box");
             c += c < 0.0 ? L : -L;
             if (!(c >= 0.0 && c < L)) c = 0.0;  // −1e-20 + L rounds to L, which is 0 again
         }
@@ -140,8 +141,9 @@ StartFrame checked(StoredFrame stored, const std::string& path, double overlap_t
     }
     const Overlap overlap = deepest_overlap(stored.positions, L, overlap_tolerance);
     if (overlap.depth > overlap_tolerance)
-        fail("spheres " + std::to_string(overlap.i) + " and " + std::to_string(overlap.j) + " (counted from 0) overlap by " +
-             text_of(overlap.depth) + " d, more than [run] overlap_tolerance = " + text_of(overlap_tolerance) + " d (" +
+        fail("spheres " + std::to_string(overlap.i) + " and " + std::to_string(overlap.j) +
+             " (counted from 0) overlap by " + text_of(overlap.depth) +
+             " d, more than [run] overlap_tolerance = " + text_of(overlap_tolerance) + " d (" +
              std::to_string(overlap.beyond_tolerance) + " pairs overlap by more)");
     return {std::move(stored.positions), std::move(stored.velocities), L};
 }
@@ -206,7 +208,8 @@ void resolve_file_start(RunConfig& config, const StatedKeys& stated, const std::
     auto fail = [&](const std::string& what) { throw ConfigError(source + ": " + what); };
     if (config.start_file.empty())
         fail("[system] start = \"file\" needs [system] start_file, the H5MD or XYZ file to start from");
-    if (config.start_file.find('\0') != std::string::npos) fail("[system] start_file holds a NUL byte, which no path can");
+    if (config.start_file.find('\0') != std::string::npos)
+        fail("[system] start_file holds a NUL byte, which no path can");
     const std::string& stated_sha = config.start_file_sha256;
     if (!stated_sha.empty() && !is_sha256(stated_sha))
         fail("[system] start_file_sha256 = \"" + stated_sha.substr(0, 80) +
@@ -246,7 +249,8 @@ void resolve_file_start(RunConfig& config, const StatedKeys& stated, const std::
     if (stated.packing_fraction && !(std::fabs(config.packing_fraction - phi) <= start_file_tolerance * phi))
         fail("[system] packing_fraction = " + text_of(config.packing_fraction) + " disagrees with start_file " + path +
              ", whose " + std::to_string(n) + " spheres in a box of edge " + text_of(L) + " d fill " + text_of(phi) +
-             " (allowed relative difference " + text_of(start_file_tolerance) + "); leave packing_fraction out to take the file's");
+             " (allowed relative difference " + text_of(start_file_tolerance) +
+             "); leave packing_fraction out to take the file's");
     config.packing_fraction = packing_fraction_of_box(
         n, L, stated.packing_fraction ? std::optional<double>(config.packing_fraction) : std::nullopt);
     config.start_box_length = L;
@@ -256,9 +260,10 @@ void resolve_file_start(RunConfig& config, const StatedKeys& stated, const std::
         if (!(T >= 1e-6 && T <= 1e6))
             fail(key + path + " holds velocities of temperature " + text_of(T) + "; edsim starts at [1e-06, 1e+06]");
         if (stated.temperature && !(std::fabs(config.temperature - T) <= start_file_tolerance * T))
-            fail("[system] temperature = " + text_of(config.temperature) + " disagrees with the velocities of start_file " +
-                 path + ", whose temperature is " + text_of(T) + " (allowed relative difference " +
-                 text_of(start_file_tolerance) + "); a start from a file keeps its velocities as they are: leave "
+            fail("[system] temperature = " + text_of(config.temperature) +
+                 " disagrees with the velocities of start_file " + path + ", whose temperature is " + text_of(T) +
+                 " (allowed relative difference " + text_of(start_file_tolerance) +
+                 "); a start from a file keeps its velocities as they are: leave "
                  "temperature out to take the file's");
         config.temperature = T;
     }

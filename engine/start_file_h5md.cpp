@@ -16,12 +16,12 @@ namespace {
 
 // An H5MD element and how many frames it holds.
 struct Element {
-    std::string name;                  // for messages: particles/all/position
-    std::string value;                 // the dataset holding the values
-    bool timed = false;                // time-dependent: value[F][...]
-    hsize_t frames = 1;                // F (1 when fixed in time)
-    std::vector<hsize_t> shape;        // one frame's shape
-    std::vector<std::int64_t> steps;   // value of `step` per frame, when stored as such
+    std::string name;                 // for messages: particles/all/position
+    std::string value;                // the dataset holding the values
+    bool timed = false;               // time-dependent: value[F][...]
+    hsize_t frames = 1;               // F (1 when fixed in time)
+    std::vector<hsize_t> shape;       // one frame's shape
+    std::vector<std::int64_t> steps;  // value of `step` per frame, when stored as such
 };
 
 std::optional<Element> find_element(hid_t file, const std::string& name) {
@@ -133,8 +133,8 @@ StoredFrame read_frame(hid_t file, std::int64_t frame) {
 
     if (const std::optional<Element> velocity = find_element(file, group + "/velocity")) {
         if (velocity->shape != std::vector<hsize_t>{n, 3})
-            throw h5::Error(velocity->value + " is " + shape_text(velocity->shape) + " a frame where the positions are [" +
-                            std::to_string(n) + "][3]");
+            throw h5::Error(velocity->value + " is " + shape_text(velocity->shape) +
+                            " a frame where the positions are [" + std::to_string(n) + "][3]");
         stored.velocities = as_vectors(read_row(file, *velocity, matching_row(*velocity, *position, row)));
     }
 
@@ -144,8 +144,8 @@ StoredFrame read_frame(hid_t file, std::int64_t frame) {
     if (h5::has_attribute(box, "dimension")) {
         const std::vector<double> dimension = h5::read_doubles_attribute(box, "dimension");
         if (dimension != std::vector<double>{3.0})
-            throw h5::Error(box_name + " has dimension " + (dimension.empty() ? std::string("(none)")
-                                                                                : std::to_string(dimension.front())) +
+            throw h5::Error(box_name + " has dimension " +
+                            (dimension.empty() ? std::string("(none)") : std::to_string(dimension.front())) +
                             ": edsim needs 3");
     }
     if (h5::has_attribute(box, "boundary")) {

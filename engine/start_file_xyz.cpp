@@ -66,7 +66,8 @@ std::map<std::string, std::string> comment_fields(const std::string& line) {
         std::string value;
         if (k < line.size() && line[k] == '"') {
             const std::size_t close = line.find('"', k + 1);
-            if (close == std::string::npos) throw XyzError("the comment line opens a quote for " + key + " and never closes it");
+            if (close == std::string::npos)
+                throw XyzError("the comment line opens a quote for " + key + " and never closes it");
             value = line.substr(k + 1, close - k - 1);
             k = close + 1;
         } else {
@@ -136,10 +137,14 @@ Columns named_columns(const std::string& properties) {
 // Without Properties: 3 or 6 numbers, or a name and then 3 or 6 numbers.
 Columns plain_columns(std::size_t tokens) {
     switch (tokens) {
-        case 3: return {3, 0, -1};
-        case 4: return {4, 1, -1};
-        case 6: return {6, 0, 3};
-        case 7: return {7, 1, 4};
+        case 3:
+            return {3, 0, -1};
+        case 4:
+            return {4, 1, -1};
+        case 6:
+            return {6, 0, 3};
+        case 7:
+            return {7, 1, 4};
         default:
             throw XyzError("a sphere line holds " + std::to_string(tokens) +
                            " fields; edsim reads x y z, name x y z, x y z vx vy vz or name x y z vx vy vz");
@@ -185,8 +190,9 @@ void check_text(const std::string& path) {
     head.resize(static_cast<std::size_t>(in.gcount()));
     const bool has_line = head.find('\n') != std::string::npos || head.size() < 4096;
     if (head.find('\0') != std::string::npos || !has_line || head.empty())
-        throw XyzError("neither an HDF5 file nor an XYZ file (an XYZ file is text whose first line is the number of "
-                       "spheres)");
+        throw XyzError(
+            "neither an HDF5 file nor an XYZ file (an XYZ file is text whose first line is the number of "
+            "spheres)");
 }
 
 // The start line of every frame, found by reading the counts and skipping the spheres.
@@ -244,7 +250,8 @@ StoredFrame read_frame(const std::string& path, std::int64_t frame) {
     } catch (const XyzError& e) {
         throw XyzError("line " + std::to_string(lines.number()) + ": " + e.what());
     }
-    if (const auto pbc = fields.find("pbc"); pbc != fields.end() && split(pbc->second) != std::vector<std::string>{"T", "T", "T"})
+    if (const auto pbc = fields.find("pbc");
+        pbc != fields.end() && split(pbc->second) != std::vector<std::string>{"T", "T", "T"})
         throw XyzError("line " + std::to_string(lines.number()) + ": pbc=\"" + pbc->second +
                        "\": edsim needs a box periodic along all three edges");
     const auto properties = fields.find("Properties");
@@ -259,8 +266,8 @@ StoredFrame read_frame(const std::string& path, std::int64_t frame) {
             if (!columns) columns = plain_columns(tokens.size());
             if (i == 0 && columns->velocity >= 0) stored.velocities.resize(static_cast<std::size_t>(n));
             if (static_cast<int>(tokens.size()) != columns->count)
-                throw XyzError("holds " + std::to_string(tokens.size()) + " fields where the frame's sphere lines hold " +
-                               std::to_string(columns->count));
+                throw XyzError("holds " + std::to_string(tokens.size()) +
+                               " fields where the frame's sphere lines hold " + std::to_string(columns->count));
             auto vector_at = [&](int column) {
                 double v[3];
                 for (int k = 0; k < 3; ++k) {

@@ -2,8 +2,8 @@
 // bit; it starts from XYZ and generic H5MD files written by other programs (write_start_files.py,
 // with numpy and h5py), taking N, φ and T0 from them; and it refuses every kind of bad start file
 // with exit status 2 and a message naming the file and the problem, before any work.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -165,11 +165,13 @@ protected:
 // ended (positions and velocities bit for bit, so the energy is continuous), in the same box, with
 // N, φ and T0 stated in agreement; and the new run file says what it started from.
 TEST_F(StartFile, ARunContinuesFromItsOwnRunFilesLastFrameBitForBit) {
-    const std::string first = write("first.toml",
-                                    "[system]\nparticles = 108\npacking_fraction = 0.45\n"
-                                    "[run]\nequilibration = 20\nproduction = 60\nblocks = 2\n[sample]\nsnapshot_interval = 1\n");
+    const std::string first =
+        write("first.toml",
+              "[system]\nparticles = 108\npacking_fraction = 0.45\n"
+              "[run]\nequilibration = 20\nproduction = 60\nblocks = 2\n[sample]\nsnapshot_interval = 1\n");
     ASSERT_EQ(edsim("run " + first + " -o " + path("first.h5") + " --quiet").status, 0);
-    const std::string then = file_config("then.toml", "first.h5", "particles = 108\npacking_fraction = 0.45\ntemperature = 1\n");
+    const std::string then =
+        file_config("then.toml", "first.h5", "particles = 108\npacking_fraction = 0.45\ntemperature = 1\n");
 
     const edmd::RunConfig config = edmd::load_config(then);
     EXPECT_EQ(config.particles, 108);
@@ -187,8 +189,10 @@ TEST_F(StartFile, ARunContinuesFromItsOwnRunFilesLastFrameBitForBit) {
 
     // start_frame = 0 and -frames both take the first frame.
     for (const std::string& frame : {std::string("0"), std::to_string(-static_cast<int>(frames))}) {
-        const edmd::RunConfig c = edmd::load_config(file_config("early.toml", "first.h5", "start_frame = " + frame + "\n"));
-        expect_same_vectors(edmd::make_initial_state(c).positions, frame_of(path("first.h5"), positions, 0), "frame " + frame);
+        const edmd::RunConfig c =
+            edmd::load_config(file_config("early.toml", "first.h5", "start_frame = " + frame + "\n"));
+        expect_same_vectors(edmd::make_initial_state(c).positions, frame_of(path("first.h5"), positions, 0),
+                            "frame " + frame);
     }
 
     const Outcome o = edsim("run " + then + " -o " + path("then.h5") + " --quiet");
@@ -213,10 +217,9 @@ TEST_F(StartFile, ARunContinuesFromItsOwnRunFilesLastFrameBitForBit) {
 TEST_F(StartFile, ACheckpointIsNotResumedWhenTheStartFileChanged) {
     const std::string start = python("lattice", "lattice.xyz");
     const std::string original = read_text(start);
-    const std::string config =
-        file_config("long.toml", "lattice.xyz", "",
-                    "[run]\nequilibration = 100\nproduction = 6000\ncheckpoint_interval = 100\n"
-                    "[sample]\ninterval = 0.05\nsnapshot_interval = 5\n");
+    const std::string config = file_config("long.toml", "lattice.xyz", "",
+                                           "[run]\nequilibration = 100\nproduction = 6000\ncheckpoint_interval = 100\n"
+                                           "[sample]\ninterval = 0.05\nsnapshot_interval = 5\n");
     const std::string hash_before = common::sha256_hex(edmd::config_text(edmd::load_config(config)));
     const fs::path out = dir_ / "run.h5", checkpoint = dir_ / "run.h5.checkpoint";
     std::vector<std::string> all = {EDSIM_BINARY, "run", config, "-o", out.string(), "--quiet"};
@@ -295,8 +298,8 @@ TEST_F(StartFile, StartsFromAnXyzFileWrittenByAScript) {
     double sum2 = 0.0;
     for (const auto& u : v) sum2 += edmd::dot(u, u);
     EXPECT_NEAR(at_rest.temperature, sum2 / (3 * 199), 1e-12);  // the script removed the mean velocity
-    const edmd::RunConfig sheared =
-        edmd::load_config(file_config("sheared.toml", "random.xyz", "", "[dynamics]\nshear_rate = 0.5\nrestitution = 0.9\n" + short_run));
+    const edmd::RunConfig sheared = edmd::load_config(
+        file_config("sheared.toml", "random.xyz", "", "[dynamics]\nshear_rate = 0.5\nrestitution = 0.9\n" + short_run));
     const edmd::InitialState flowing = edmd::make_initial_state(sheared);
     for (std::size_t i = 0; i < v.size(); ++i) {
         ASSERT_EQ(flowing.velocities[i].x, v[i].x + 0.5 * (r[i].y - 6.0)) << i;
@@ -337,7 +340,8 @@ TEST_F(StartFile, BadStartFilesAreRefusedNamingTheFileAndTheProblem) {
         out[static_cast<std::size_t>(sphere)] = line;
         return out;
     };
-    std::ofstream(path("binary.png"), std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << std::string(5000, '\0');
+    std::ofstream(path("binary.png"), std::ios::binary)
+        << std::string("\x89PNG\r\n\x1a\n", 8) << std::string(5000, '\0');
     write_h5md(path("no-box.h5"), {.box = false});
     write_h5md(path("no-position.h5"), {.position = false});
     write_h5md(path("velocity-n.h5"), {.velocity_spheres = 60});
@@ -347,7 +351,8 @@ TEST_F(StartFile, BadStartFilesAreRefusedNamingTheFileAndTheProblem) {
     }
     const std::string sheared = write("sheared.toml",
                                       "[system]\nparticles = 108\npacking_fraction = 0.3\n[dynamics]\nshear_rate = 1\n"
-                                      "restitution = 0.9\n" + short_run);
+                                      "restitution = 0.9\n" +
+                                          short_run);
     ASSERT_EQ(edsim("run " + sheared + " -o " + path("sheared.h5") + " --quiet").status, 0);
     const std::string run_file = read_text(path("sheared.h5"));
     write("truncated.h5", run_file.substr(0, run_file.size() / 2));
@@ -359,7 +364,8 @@ TEST_F(StartFile, BadStartFilesAreRefusedNamingTheFileAndTheProblem) {
         std::string file, contents, system, problem;
     };
     const std::vector<Case> cases = {
-        {"overlap.xyz", xyz(changed(1, "Ar 0.75 0.75 1.05"), cubic_box), "", "spheres 0 and 1 (counted from 0) overlap by"},
+        {"overlap.xyz", xyz(changed(1, "Ar 0.75 0.75 1.05"), cubic_box), "",
+         "spheres 0 and 1 (counted from 0) overlap by"},
         {"outside.xyz", xyz(changed(5, "Ar 0.75 6.5 0.75"), cubic_box), "", "outside the box"},
         {"negative.xyz", xyz(changed(5, "Ar 0.75 -0.01 0.75"), cubic_box), "", "outside the box"},
         {"not-cubic.xyz", xyz(grid, "Lattice=\"6 0 0 0 6.5 0 0 0 6\""), "", "not cubic"},
@@ -370,7 +376,8 @@ TEST_F(StartFile, BadStartFilesAreRefusedNamingTheFileAndTheProblem) {
         {"no-box.h5", "", "", "box is missing"},
         {"no-position.h5", "", "", "position is missing"},
         {"velocity-n.h5", "", "", "where the positions are [64][3]"},
-        {"cut-short.xyz", xyz(std::vector<std::string>(grid.begin(), grid.begin() + 60), cubic_box, 64), "", "cut short"},
+        {"cut-short.xyz", xyz(std::vector<std::string>(grid.begin(), grid.begin() + 60), cubic_box, 64), "",
+         "cut short"},
         {"good.xyz", "", "particles = 100\n", "particles = 100 disagrees"},
         {"good.xyz", "", "packing_fraction = 0.2\n", "packing_fraction = 0.2 disagrees"},
         {"good.xyz", "", "start_frame = 1\n", "start_frame = 1 is not among its 1 frames"},
@@ -385,7 +392,8 @@ TEST_F(StartFile, BadStartFilesAreRefusedNamingTheFileAndTheProblem) {
         {"letters.xyz", xyz(changed(3, "Ar 0.75 abc 0.75"), cubic_box), "", "`abc`, not a finite number"},
         {"nan.xyz", xyz(changed(3, "Ar 0.75 nan 0.75"), cubic_box), "", "`nan`, not a finite number"},
         {"fields.xyz", xyz(changed(3, "Ar 0.75 0.75"), cubic_box), "", "holds 3 fields where"},
-        {"few.xyz", xyz(std::vector<std::string>(grid.begin(), grid.begin() + 10), cubic_box), "", "runs 32 .. 100000000"},
+        {"few.xyz", xyz(std::vector<std::string>(grid.begin(), grid.begin() + 10), cubic_box), "",
+         "runs 32 .. 100000000"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.file + " " + c.system);
