@@ -54,7 +54,7 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::start_file_sha256, 0, 0, false, false, {}, "64 hex digits, or empty", true},
         {"system", "growth_rate", "d/tau", "compressed start: rate at which the diameters grow; slower gives a more relaxed packing",
          &RunConfig::growth_rate, 0, 1, true, false, {}},
-        {"system", "temperature", "m d^2/tau^2", "initial temperature T0 (velocities rescaled to it exactly)",
+        {"system", "temperature", "m d^2/tau^2", "initial temperature T0 (velocities rescaled to it exactly); start = file with velocities: the file's, which are kept as they are",
          &RunConfig::temperature, 1e-6, 1e6, false, false, {}},
         {"dynamics", "restitution", "1", "normal coefficient of restitution e; 1 = elastic",
          &RunConfig::restitution, 0, 1, true, false, {}},
