@@ -144,7 +144,8 @@ class Growth {
 public:
     Growth(const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities, double box, double sigma0,
            double rate)
-        : grid_(box, sigma0, static_cast<int>(positions.size())), spheres_(positions.size()), box_(box),
+        : grid_(box, sigma0, static_cast<int>(positions.size())), spheres_(positions.size()),
+          events_of_(positions.size()), box_(box),
           sigma0_(sigma0), rate_(rate) {
         for (int i = 0; i < size(); ++i) {
             spheres_[i].r = positions[i];
@@ -161,8 +162,10 @@ public:
     // Runs events until the diameter reaches `sigma_end`. Growth feeds energy in (each collision
     // adds a (a − u) to the pair's kinetic energy), which slows the growth relative to the thermal
     // motion; the velocities are rescaled to `temperature` whenever the kinetic energy has risen
-    // 10 % above it, about every 3 N collisions at a = 0.05. (Rescaling makes every prediction
-    // stale, so it costs N predictions.) Returns the number of collisions.
+    // 25 % above it, about every 4 N collisions at a = 0.05 (so the growth rate relative to the
+    // thermal speed varies by 11 %). Rescaling makes every prediction stale and costs N
+    // predictions; at 10 % it came every 1.6 N collisions and took a fifth of the growth's time.
+    // Returns the number of collisions.
     std::int64_t grow_to(double sigma_end, double temperature, std::int64_t max_collisions,
                          const std::function<void(double)>& progress) {
         const double t_end = (sigma_end - sigma0_) / rate_;
@@ -178,15 +181,15 @@ public:
             if (t >= t_end) break;
             now_ = t;
             if (++events_ % (1 << 16) == 0 && progress) progress(packing_fraction(diameter(now_)));
-            const int j = spheres_[i].partner;
+            const int j = events_of_[i].partner;
             if (j < 0) {
                 cross(i, -1 - j);
-            } else if (spheres_[j].collisions != spheres_[i].partner_collisions) {  // partner collided first
+            } else if (spheres_[j].collisions != events_of_[i].partner_collisions) {  // partner collided first
                 predict(i);
             } else {
                 collide(i, j);
                 ++collisions;
-                if (kinetic_energy_ > 1.1 * target_energy) rescale(target_energy);
+                if (kinetic_energy_ > 1.25 * target_energy) rescale(target_energy);
                 if (collisions > max_collisions)
                     throw SimulationError("compressed start: the packing jammed at phi = " +
                                           std::to_string(packing_fraction(diameter(now_))) +
@@ -223,7 +226,11 @@ private:
         Vec3 v;
         std::uint32_t collisions = 0;  // bumped at each collision and rescaling: marks predictions stale
         std::int32_t cell = 0;
-        std::int32_t partner = none;   // >= 0: collision partner; -1 - face: cell crossing; none
+    };
+    static_assert(sizeof(Sphere) == 64);
+    // A sphere's scheduled event, read only when it comes due.
+    struct Event {
+        std::int32_t partner = none;  // >= 0: collision partner; -1 - face: cell crossing; none
         std::uint32_t partner_collisions = 0;
     };
 
@@ -289,8 +296,7 @@ private:
                 event = j;
             }
         });
-        s.partner = event;
-        if (event >= 0) s.partner_collisions = spheres_[event].collisions;
+        events_of_[i] = {event, event >= 0 ? spheres_[event].collisions : 0};
         calendar_.schedule(i, now_ + best);
     }
 
@@ -365,6 +371,7 @@ private:
 
     CellGrid grid_;
     std::vector<Sphere> spheres_;
+    std::vector<Event> events_of_;
     EventCalendar calendar_;
     double box_, sigma0_, rate_, now_ = 0.0;
     double kinetic_energy_ = 0.0;  // ½ Σ |v|², kept up to date collision by collision

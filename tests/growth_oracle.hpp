@@ -19,7 +19,7 @@ struct OracleGrowth {
 
 // Spheres of diameter sigma0 + rate t from t = 0 until the diameter is sigma_end; each contact
 // reverses the normal relative velocity in the frame of the growing contact (u → 2 rate − u); the
-// velocities are scaled back to `temperature` whenever ½ Σ v² exceeds 1.1 × 3/2 (N − 1) T.
+// velocities are scaled back to `temperature` whenever ½ Σ v² exceeds 1.25 × 3/2 (N − 1) T.
 inline OracleGrowth grow_by_brute_force(std::vector<edmd::Vec3> r, std::vector<edmd::Vec3> v, double box,
                                         double sigma0, double rate, double sigma_end, double temperature) {
     const int n = static_cast<int>(r.size());
@@ -65,7 +65,7 @@ inline OracleGrowth grow_by_brute_force(std::vector<edmd::Vec3> r, std::vector<e
         ++out.collisions;
         double energy = 0.0;
         for (const auto& vi : v) energy += 0.5 * edmd::dot(vi, vi);
-        if (energy > 1.1 * target)
+        if (energy > 1.25 * target)
             for (auto& vi : v) vi = std::sqrt(target / energy) * vi;
     }
     for (auto& p : r)

@@ -143,7 +143,7 @@ TEST(CompressedStart, HoldsNoSolidLikeSpheresWhereADisplacedLatticeIsSolid) {
 // The cell-list growth against the brute-force one (tests/growth_oracle.hpp) from the same random
 // start: the same collisions in the same order, so the same count and the same positions up to the
 // round-off that the two ways of taking an image leave (amplified by the chaos of a few hundred
-// collisions: measured 1e-14 to 1e-13 d). The fast growth (0.5 d/τ) heats the spheres past the 10 %
+// collisions: measured 1e-14 to 1e-13 d). The fast growth (0.5 d/τ) heats the spheres past the 25 %
 // rescaling threshold several times, so the rescaling is compared too. Two box sizes: 20 spheres
 // at φ = 0.5 have 2 cells per side (the nearest-image path), 150 have 5 (the cell-shift path).
 TEST(CompressedStart, CellListGrowthFollowsTheBruteForceGrowth) {
