@@ -19,8 +19,9 @@ namespace {
 constexpr double never = std::numeric_limits<double>::infinity();
 
 // A periodic grid of n³ cubic cells of width w ≥ 1 d, each a fixed-capacity array of sphere
-// indices. Two spheres closer than one diameter lie in the same or adjacent cells, so a sphere's
-// partners are in the (up to) 27 cells around its own.
+// indices led by its count (one record per cell, so a scan reads one place per cell). Two spheres
+// closer than one diameter lie in the same or adjacent cells, so a sphere's partners are in the
+// (up to) 27 cells around its own.
 class CellGrid {
 public:
     // `smallest_diameter` sets the capacity: no more spheres of that diameter fit in a cell than
@@ -32,11 +33,8 @@ public:
         capacity_ = static_cast<int>(std::floor(M_PI / std::sqrt(18.0) * cube * cube * cube /
                                                 (M_PI / 6.0 * std::pow(smallest_diameter, 3)))) + 1;
         const std::size_t cells = static_cast<std::size_t>(n_) * n_ * n_;
-        count_.assign(cells, 0);
-        slots_.assign(cells * capacity_, -1);
+        records_.assign(cells * (capacity_ + 1), 0);
         slot_of_.assign(static_cast<std::size_t>(spheres), -1);
-        // Distinct neighbouring columns along one axis: with n < 3 the two sides are one cell.
-        offsets_ = n_ == 1 ? std::vector<int>{0} : n_ == 2 ? std::vector<int>{-1, 0} : std::vector<int>{-1, 0, 1};
     }
 
     int per_side() const { return n_; }
@@ -50,15 +48,16 @@ public:
     }
 
     void insert(int sphere, int cell) {
-        const int k = count_[cell]++;
+        int* record = record_of(cell);
+        const int k = record[0]++;
         if (k >= capacity_) throw SimulationError("compressed start: a cell holds more spheres than fit without overlap");
-        slots_[static_cast<std::size_t>(cell) * capacity_ + k] = sphere;
+        record[1 + k] = sphere;
         slot_of_[sphere] = k;
     }
     void remove(int sphere, int cell) {  // the last sphere of the cell takes the freed slot
-        int* slots = &slots_[static_cast<std::size_t>(cell) * capacity_];
-        const int last = slots[--count_[cell]];
-        slots[slot_of_[sphere]] = last;
+        int* record = record_of(cell);
+        const int last = record[record[0]--];
+        record[1 + slot_of_[sphere]] = last;
         slot_of_[last] = slot_of_[sphere];
     }
 
@@ -68,32 +67,51 @@ public:
     // nearest image: there `shift` is nan and the caller takes the nearest image itself.
     template <typename Visit>
     void for_each_near(int cell, Visit&& visit) const {
-        const auto c = coordinates_of(cell);
+        static const std::vector<int> all{-1, 0, 1}, two{-1, 0}, one{0};
+        const std::vector<int>& around = n_ >= 3 ? all : n_ == 2 ? two : one;
+        visit_block(coordinates_of(cell), {&around, &around, &around}, visit);
+    }
+
+    // The same for the 9 cells that a sphere entering `cell` through a face normal to `axis`
+    // (moving upwards when `up`) newly has around it: the layer beyond `cell` along `axis`.
+    // Needs at least 4 cells per side, so that the layer was not around the sphere before.
+    template <typename Visit>
+    void for_each_in_new_layer(int cell, int axis, bool up, Visit&& visit) const {
+        static const std::vector<int> all{-1, 0, 1}, below{-1}, above{1};
+        std::array<const std::vector<int>*, 3> offsets{&all, &all, &all};
+        offsets[axis] = up ? &above : &below;
+        visit_block(coordinates_of(cell), offsets, visit);
+    }
+
+private:
+    int* record_of(int cell) { return &records_[static_cast<std::size_t>(cell) * (capacity_ + 1)]; }
+    const int* record_of(int cell) const { return &records_[static_cast<std::size_t>(cell) * (capacity_ + 1)]; }
+
+    // The cells c + (dx, dy, dz) for the offsets of each axis, x fastest.
+    template <typename Visit>
+    void visit_block(const std::array<int, 3>& c, const std::array<const std::vector<int>*, 3>& offsets,
+                     Visit& visit) const {
         const bool shifts = n_ >= 3;
         std::array<std::array<int, 3>, 3> index{};
         std::array<std::array<double, 3>, 3> shift{};
         for (int a = 0; a < 3; ++a)
-            for (std::size_t k = 0; k < offsets_.size(); ++k) {
-                const int raw = c[a] + offsets_[k];
+            for (std::size_t k = 0; k < offsets[a]->size(); ++k) {
+                const int raw = c[a] + (*offsets[a])[k];
                 index[a][k] = (raw + n_) % n_;
                 shift[a][k] = !shifts ? std::nan("") : raw < 0 ? -box_ : raw >= n_ ? box_ : 0.0;
             }
-        const std::size_t m = offsets_.size();
-        for (std::size_t kz = 0; kz < m; ++kz)
-            for (std::size_t ky = 0; ky < m; ++ky)
-                for (std::size_t kx = 0; kx < m; ++kx) {
-                    const int near = (index[2][kz] * n_ + index[1][ky]) * n_ + index[0][kx];
+        for (std::size_t kz = 0; kz < offsets[2]->size(); ++kz)
+            for (std::size_t ky = 0; ky < offsets[1]->size(); ++ky)
+                for (std::size_t kx = 0; kx < offsets[0]->size(); ++kx) {
+                    const int* record = record_of((index[2][kz] * n_ + index[1][ky]) * n_ + index[0][kx]);
                     const Vec3 image{shift[0][kx], shift[1][ky], shift[2][kz]};
-                    const int* slots = &slots_[static_cast<std::size_t>(near) * capacity_];
-                    for (int k = 0; k < count_[near]; ++k) visit(slots[k], image);
+                    for (int k = 1; k <= record[0]; ++k) visit(record[k], image);
                 }
     }
 
-private:
     double box_, width_;
     int n_, capacity_;
-    std::vector<int> count_, slots_, slot_of_;
-    std::vector<int> offsets_;
+    std::vector<int> records_, slot_of_;
 };
 
 Vec3 nearest_image(Vec3 d, double box) {
@@ -137,16 +155,23 @@ std::vector<Vec3> sorted_by_cell(const std::vector<Vec3>& positions, const CellG
 
 // Spheres of diameter σ(t) = σ0 + a t in a periodic cube, every sphere moving freely between
 // events and keeping its own clock (position r at its own time). Each sphere has one event in the
-// calendar: its earliest collision with a sphere of the cells around it, or its crossing into the
-// next cell if that comes first. A predicted collision is stale when the partner has collided
-// since (its collision count moved on); the sphere is then predicted anew.
+// calendar: its earliest known collision, or its crossing into the next cell if that comes first.
+//
+// A sphere's plan keeps the two earliest collisions its scans found, c1 ≤ c2, each with the
+// partner's collision count at the time; every other partner of the scanned cells that has not
+// collided since collides later than c2 (if at all). A partner that has collided since was
+// predicted anew itself, and that scan saw this sphere: its collision is found from the other
+// side. So:
+// - when c1 comes due but its partner has collided since (stale), c2 takes its place if its
+//   partner has not; only then is a new scan needed;
+// - when the sphere crosses into the next cell, c1 and c2 (if still good) stay and only the layer
+//   of 9 cells that has come into reach is scanned (Smallenburg's EDMD codes do the same).
 class Growth {
 public:
     Growth(const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities, double box, double sigma0,
            double rate)
         : grid_(box, sigma0, static_cast<int>(positions.size())), spheres_(positions.size()),
-          events_of_(positions.size()), box_(box),
-          sigma0_(sigma0), rate_(rate) {
+          plans_(positions.size()), box_(box), sigma0_(sigma0), rate_(rate) {
         for (int i = 0; i < size(); ++i) {
             spheres_[i].r = positions[i];
             spheres_[i].v = velocities[i];
@@ -181,13 +206,20 @@ public:
             if (t >= t_end) break;
             now_ = t;
             if (++events_ % (1 << 16) == 0 && progress) progress(packing_fraction(diameter(now_)));
-            const int j = events_of_[i].partner;
-            if (j < 0) {
-                cross(i, -1 - j);
-            } else if (spheres_[j].collisions != events_of_[i].partner_collisions) {  // partner collided first
-                predict(i);
+            Plan& plan = plans_[i];
+            if (!plan.collision_first()) {
+                cross(i);
+            } else if (!good(plan.first)) {  // the partner collided first
+                if (good(plan.second)) {
+                    plan.first = plan.second;
+                    // Later collisions are not known, unless there are none.
+                    if (plan.second.partner != none) plan.second = Candidate{plan.second.time, unknown, 0};
+                    schedule(i);
+                } else {
+                    predict(i);
+                }
             } else {
-                collide(i, j);
+                collide(i, plan.first.partner);
                 ++collisions;
                 if (kinetic_energy_ > 1.25 * target_energy) rescale(target_energy);
                 if (collisions > max_collisions)
@@ -216,23 +248,48 @@ public:
         }
         return out;
     }
+
 private:
-    static constexpr int none = std::numeric_limits<int>::min();  // no event (never)
+    static constexpr int none = -1;     // no partner: no collision was found
+    static constexpr int unknown = -2;  // no partner known, but one may come after `time`
 
     // What an event reads of a sphere, in one 64-byte record.
     struct alignas(64) Sphere {
-        Vec3 r;               // at `time`
+        Vec3 r;  // at `time`
         double time = 0.0;
         Vec3 v;
         std::uint32_t collisions = 0;  // bumped at each collision and rescaling: marks predictions stale
         std::int32_t cell = 0;
     };
     static_assert(sizeof(Sphere) == 64);
-    // A sphere's scheduled event, read only when it comes due.
-    struct Event {
-        std::int32_t partner = none;  // >= 0: collision partner; -1 - face: cell crossing; none
+
+    struct Candidate {
+        double time = never;  // absolute
+        int partner = none;
         std::uint32_t partner_collisions = 0;
     };
+    // A sphere's plan: its two earliest known collisions and its next cell crossing.
+    struct Plan {
+        Candidate first, second;
+        double crossing_time = never;
+        int crossing_face = -1;
+        bool collision_first() const { return first.partner >= 0 && first.time < crossing_time; }
+        void offer(double time, int partner, std::uint32_t count) {
+            if (time >= second.time) return;
+            if (time < first.time) {
+                second = first;
+                first = {time, partner, count};
+            } else {
+                second = {time, partner, count};
+            }
+        }
+    };
+
+    // A candidate whose partner has not collided since, or none at all (nothing else is known to
+    // come before the crossing).
+    bool good(const Candidate& c) const {
+        return c.partner == none || (c.partner >= 0 && spheres_[c.partner].collisions == c.partner_collisions);
+    }
 
     void advance(int i) {
         Sphere& s = spheres_[i];
@@ -256,48 +313,57 @@ private:
         return (b + std::sqrt(discriminant)) / -a;
     }
 
-    // Time from now_ (i advanced to it) until i leaves its cell, and through which face
-    // (2 axis + 1 when upwards). One cell per side has no faces to cross.
-    double crossing_time(const Sphere& s, int& face) const {
-        face = -1;
-        if (grid_.per_side() == 1) return never;
+    // When i (advanced to now_) leaves its cell, and through which face (2 axis + 1 when
+    // upwards). One cell per side has no faces to cross.
+    void plan_crossing(int i) {
+        const Sphere& s = spheres_[i];
+        Plan& plan = plans_[i];
+        plan.crossing_time = never;
+        plan.crossing_face = -1;
+        if (grid_.per_side() == 1) return;
         const auto c = grid_.coordinates_of(s.cell);
         const double w = grid_.width();
-        double best = never;
         for (int a = 0; a < 3; ++a) {
             if (s.v[a] == 0.0) continue;
             const bool up = s.v[a] > 0.0;
             const double wall = (c[a] + (up ? 1 : 0)) * w;
-            const double t = std::max(0.0, (wall - s.r[a]) / s.v[a]);
-            if (t < best) {
-                best = t;
-                face = 2 * a + (up ? 1 : 0);
+            const double t = now_ + std::max(0.0, (wall - s.r[a]) / s.v[a]);
+            if (t < plan.crossing_time) {
+                plan.crossing_time = t;
+                plan.crossing_face = 2 * a + (up ? 1 : 0);
             }
         }
-        return best;
     }
 
-    void predict(int i) {
-        advance(i);
-        Sphere& s = spheres_[i];
-        int face = -1;
-        double best = crossing_time(s, face);
-        int event = face >= 0 ? -1 - face : none;
+    // Offers i's plan the collisions with the spheres `scan` visits.
+    template <typename Scan>
+    void offer_collisions(int i, const Scan& scan) {
+        const Sphere& s = spheres_[i];
+        Plan& plan = plans_[i];
         const double sigma = diameter(now_);
-        grid_.for_each_near(s.cell, [&](int j, const Vec3& shift) {
+        scan([&](int j, const Vec3& shift) {
             if (j == i) return;
             const Sphere& o = spheres_[j];
             const Vec3 rj = o.r + (now_ - o.time) * o.v;
             // The cell's image shift, or (fewer than 3 cells per side) the nearest image.
             const Vec3 dr = std::isnan(shift.x) ? nearest_image(s.r - rj, box_) : s.r - (rj + shift);
             const double t = contact_time(dr, s.v - o.v, sigma);
-            if (t < best) {
-                best = t;
-                event = j;
-            }
+            if (t < never) plan.offer(now_ + t, j, o.collisions);
         });
-        events_of_[i] = {event, event >= 0 ? spheres_[event].collisions : 0};
-        calendar_.schedule(i, now_ + best);
+    }
+
+    void schedule(int i) {
+        const Plan& plan = plans_[i];
+        calendar_.schedule(i, plan.collision_first() ? plan.first.time : plan.crossing_time);
+    }
+
+    // A new plan from the 27 cells around i.
+    void predict(int i) {
+        advance(i);
+        plans_[i].first = plans_[i].second = Candidate{};
+        plan_crossing(i);
+        offer_collisions(i, [&](auto&& visit) { grid_.for_each_near(spheres_[i].cell, visit); });
+        schedule(i);
     }
 
     void predict_all() {
@@ -313,14 +379,17 @@ private:
         if (finite > 0 && ahead > 0.0) calendar_.retune(4.0 * ahead / (static_cast<double>(finite) * finite), now_);
     }
 
-    // i moves into the next cell through `face`; across the box's faces its position wraps by L.
-    // Nobody's prediction changes: i's velocity and (up to the image) its position are the same.
-    void cross(int i, int face) {
+    // i moves into the next cell through its crossing face; across the box's faces its position
+    // wraps by L. Nobody else's plan changes: i's velocity and (up to the image) its position are
+    // the same. i keeps its collisions if they are still good and scans the new layer only.
+    void cross(int i) {
         advance(i);
         Sphere& s = spheres_[i];
+        Plan& plan = plans_[i];
         auto c = grid_.coordinates_of(s.cell);
-        const int axis = face / 2, n = grid_.per_side();
-        c[axis] += face % 2 ? 1 : -1;
+        const int face = plan.crossing_face, axis = face / 2, n = grid_.per_side();
+        const bool up = face % 2 == 1;
+        c[axis] += up ? 1 : -1;
         if (c[axis] == n) {
             c[axis] = 0;
             s.r[axis] -= box_;
@@ -330,7 +399,13 @@ private:
         }
         grid_.remove(i, s.cell);
         grid_.insert(i, s.cell = grid_.cell_at(c));
-        predict(i);
+        if (n < 4 || !good(plan.first) || !good(plan.second)) {
+            predict(i);
+            return;
+        }
+        plan_crossing(i);
+        offer_collisions(i, [&](auto&& visit) { grid_.for_each_in_new_layer(s.cell, axis, up, visit); });
+        schedule(i);
     }
 
     // Lubachevsky–Stillinger collision: elastic in the frame of the growing contact, so the pair
@@ -371,7 +446,7 @@ private:
 
     CellGrid grid_;
     std::vector<Sphere> spheres_;
-    std::vector<Event> events_of_;
+    std::vector<Plan> plans_;
     EventCalendar calendar_;
     double box_, sigma0_, rate_, now_ = 0.0;
     double kinetic_energy_ = 0.0;  // ½ Σ |v|², kept up to date collision by collision
