@@ -83,6 +83,15 @@ public:
         visit_block(coordinates_of(cell), offsets, visit);
     }
 
+    // Prefetches the records of the 27 cells around `cell` (hints only: nothing is read).
+    void prefetch_near(int cell) const {
+        const auto c = coordinates_of(cell);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    __builtin_prefetch(record_of(cell_at({(c[0] + dx + n_) % n_, (c[1] + dy + n_) % n_, (c[2] + dz + n_) % n_})));
+    }
+
 private:
     int* record_of(int cell) { return &records_[static_cast<std::size_t>(cell) * (capacity_ + 1)]; }
     const int* record_of(int cell) const { return &records_[static_cast<std::size_t>(cell) * (capacity_ + 1)]; }
@@ -98,7 +107,7 @@ private:
             for (std::size_t k = 0; k < offsets[a]->size(); ++k) {
                 const int raw = c[a] + (*offsets[a])[k];
                 index[a][k] = (raw + n_) % n_;
-                shift[a][k] = !shifts ? std::nan("") : raw < 0 ? -box_ : raw >= n_ ? box_ : 0.0;
+                shift[a][k] = !shifts ? std::numeric_limits<double>::quiet_NaN() : raw < 0 ? -box_ : raw >= n_ ? box_ : 0.0;
             }
         for (std::size_t kz = 0; kz < offsets[2]->size(); ++kz)
             for (std::size_t ky = 0; ky < offsets[1]->size(); ++ky)
@@ -119,27 +128,6 @@ Vec3 nearest_image(Vec3 d, double box) {
     return d;
 }
 
-// Random sequential addition: uniform trial positions, rejected when closer than σ to a placed one.
-std::vector<Vec3> random_positions(int n, double box, double sigma, gsl_rng* rng) {
-    CellGrid grid(box, sigma, n);
-    std::vector<Vec3> out;
-    out.reserve(static_cast<std::size_t>(n));
-    for (std::int64_t trials = 0; static_cast<int>(out.size()) < n; ++trials) {
-        if (trials > 1000LL * n) throw SimulationError("compressed start: random placement failed");
-        const Vec3 p{box * gsl_rng_uniform(rng), box * gsl_rng_uniform(rng), box * gsl_rng_uniform(rng)};
-        const int cell = grid.cell_of(p);
-        bool free = true;
-        grid.for_each_near(cell, [&](int j, const Vec3&) {
-            const Vec3 d = nearest_image(p - out[j], box);
-            if (dot(d, d) < sigma * sigma) free = false;
-        });
-        if (!free) continue;
-        grid.insert(static_cast<int>(out.size()), cell);
-        out.push_back(p);
-    }
-    return out;
-}
-
 // The positions reordered cell by cell (cells in index order, spheres within a cell in their old
 // order), so that spheres near in space are near in memory.
 std::vector<Vec3> sorted_by_cell(const std::vector<Vec3>& positions, const CellGrid& grid) {
@@ -150,6 +138,37 @@ std::vector<Vec3> sorted_by_cell(const std::vector<Vec3>& positions, const CellG
     for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
     std::vector<Vec3> out(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) out[start[cell[i]]++] = positions[i];
+    return out;
+}
+
+// Random sequential addition: uniform trial positions, rejected when closer than σ to a placed
+// one. The trials are drawn in batches of N/8 and tried in the order of their cells, so that a
+// trial finds its neighbours' records in cache (drawn in random order, 10^6 spheres took a minute
+// waiting on memory). Far below the jamming of sequential addition (φ ≈ 0.38) the order leaves no
+// mark that the growth does not erase.
+std::vector<Vec3> random_positions(int n, double box, double sigma, gsl_rng* rng) {
+    CellGrid grid(box, sigma, n);
+    std::vector<Vec3> out;
+    out.reserve(static_cast<std::size_t>(n));
+    const int batch = std::max(1, n / 8);
+    std::int64_t trials = 0;
+    while (static_cast<int>(out.size()) < n) {
+        std::vector<Vec3> tries(static_cast<std::size_t>(batch));
+        for (Vec3& p : tries) p = {box * gsl_rng_uniform(rng), box * gsl_rng_uniform(rng), box * gsl_rng_uniform(rng)};
+        for (const Vec3& p : sorted_by_cell(tries, grid)) {
+            if (static_cast<int>(out.size()) == n) break;
+            if (++trials > 1000LL * n) throw SimulationError("compressed start: random placement failed");
+            const int cell = grid.cell_of(p);
+            bool free = true;
+            grid.for_each_near(cell, [&](int j, const Vec3&) {
+                const Vec3 d = nearest_image(p - out[j], box);
+                if (dot(d, d) < sigma * sigma) free = false;
+            });
+            if (!free) continue;
+            grid.insert(static_cast<int>(out.size()), cell);
+            out.push_back(p);
+        }
+    }
     return out;
 }
 
@@ -202,6 +221,8 @@ public:
         while (true) {
             const int i = calendar_.top();
             if (i < 0) throw SimulationError("compressed start: no sphere has an event left");
+            if (const int next = calendar_.likely_next(); next >= 0) read_ahead(next);
+            if (plans_[i].first.partner >= 0) read_ahead(plans_[i].first.partner);  // predicted after i
             const double t = calendar_.time_of(i);
             if (t >= t_end) break;
             now_ = t;
@@ -350,6 +371,14 @@ private:
             const double t = contact_time(dr, s.v - o.v, sigma);
             if (t < never) plan.offer(now_ + t, j, o.collisions);
         });
+    }
+
+    // Asks the memory for what the event of sphere k (likely the next one) will read: its records
+    // and its cells. Beyond the cache an event otherwise waits on memory a dozen times in a row.
+    void read_ahead(int k) const {
+        __builtin_prefetch(&spheres_[k]);
+        __builtin_prefetch(&plans_[k]);
+        grid_.prefetch_near(spheres_[k].cell);
     }
 
     void schedule(int i) {
