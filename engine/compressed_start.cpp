@@ -190,7 +190,7 @@ public:
     Growth(const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities, double box, double sigma0,
            double rate)
         : grid_(box, sigma0, static_cast<int>(positions.size())), spheres_(positions.size()),
-          plans_(positions.size()), box_(box), sigma0_(sigma0), rate_(rate) {
+          plans_(positions.size()), box_(box), sigma_base_(sigma0), rate_(rate) {
         for (int i = 0; i < size(); ++i) {
             spheres_[i].r = positions[i];
             spheres_[i].v = velocities[i];
@@ -200,7 +200,13 @@ public:
     }
 
     int size() const { return static_cast<int>(spheres_.size()); }
-    double diameter(double t) const { return sigma0_ + rate_ * t; }
+    double diameter(double t) const { return sigma_base_ + rate_ * (t - time_base_); }
+    // From now on the diameters grow at `rate` (the next grow_to predicts every sphere anew).
+    void change_rate(double rate) {
+        sigma_base_ = diameter(now_);
+        time_base_ = now_;
+        rate_ = rate;
+    }
     std::int64_t events() const { return events_; }
 
     // Runs events until the diameter reaches `sigma_end`. Growth feeds energy in (each collision
@@ -212,7 +218,7 @@ public:
     // Returns the number of collisions.
     std::int64_t grow_to(double sigma_end, double temperature, std::int64_t max_collisions,
                          const std::function<void(double)>& progress) {
-        const double t_end = (sigma_end - sigma0_) / rate_;
+        const double t_end = time_base_ + (sigma_end - sigma_base_) / rate_;
         const double target_energy = 1.5 * (size() - 1) * temperature;
         kinetic_energy_ = 0.0;
         for (const Sphere& s : spheres_) kinetic_energy_ += 0.5 * dot(s.v, s.v);
@@ -477,10 +483,18 @@ private:
     std::vector<Sphere> spheres_;
     std::vector<Plan> plans_;
     EventCalendar calendar_;
-    double box_, sigma0_, rate_, now_ = 0.0;
+    double box_;
+    double sigma_base_, time_base_ = 0.0, rate_;  // σ(t) = sigma_base_ + rate_ (t − time_base_)
+    double now_ = 0.0;
     double kinetic_energy_ = 0.0;  // ½ Σ |v|², kept up to date collision by collision
     std::int64_t events_ = 0;
 };
+
+// Below this packing fraction the spheres grow fast_growth_factor times as fast as growth_rate
+// asks: the fluid there relaxes within a few collisions per sphere, so growing it slowly buys no
+// better packing, while it took half the growth's time at N = 10^6, φ = 0.5.
+constexpr double fast_growth_below = 0.40;
+constexpr double fast_growth_factor = 4.0;
 
 // The growth's own velocities: Gaussian from a stream of their own, Σ v = 0, Σ |v|² = 3 (N − 1) T.
 std::vector<Vec3> growth_velocities(int n, double temperature, unsigned long seed) {
@@ -528,12 +542,19 @@ CompressedStart compressed_start(int particles, const Compression& c) {
     gsl_rng_set(rng.get(), c.seed ^ 0x5bd1e995UL);
     const std::vector<Vec3> positions =
         sorted_by_cell(random_positions(particles, L, sigma0, rng.get()), CellGrid(L, sigma0, particles));
+    Growth growth(positions, growth_velocities(particles, c.temperature, c.seed ^ 0x9e3779b9UL), L, sigma0,
+                  fast_growth_factor * c.growth_rate);
     // 10^4 collisions per sphere: far more than growth to phi = 0.6 takes at the default rate.
-    GrowthResult grown = grow_spheres(positions, growth_velocities(particles, c.temperature, c.seed ^ 0x9e3779b9UL), L,
-                                      sigma0, c.growth_rate, 1.0 + 1e-9, c.temperature, 10000LL * particles, c.progress);
-    out.collisions = grown.collisions;
-    out.events = grown.events;
-    out.positions = sorted_by_cell(grown.positions, CellGrid(L, sigma0, particles));
+    const std::int64_t most = 10000LL * particles;
+    const double sigma_end = 1.0 + 1e-9;
+    const double sigma_fast = std::min(sigma_end, std::cbrt(fast_growth_below / phi));
+    out.collisions = growth.grow_to(sigma_fast, c.temperature, most, c.progress);
+    if (sigma_fast < sigma_end) {
+        growth.change_rate(c.growth_rate);
+        out.collisions += growth.grow_to(sigma_end, c.temperature, most - out.collisions, c.progress);
+    }
+    out.events = growth.events();
+    out.positions = sorted_by_cell(growth.positions(), CellGrid(L, sigma0, particles));
     return out;
 }
 
