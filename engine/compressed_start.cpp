@@ -47,6 +47,8 @@ public:
         return cell_at(c);
     }
 
+    void clear() { std::fill(records_.begin(), records_.end(), 0); }
+
     void insert(int sphere, int cell) {
         int* record = record_of(cell);
         const int k = record[0]++;
@@ -191,10 +193,12 @@ public:
            double rate)
         : grid_(box, sigma0, static_cast<int>(positions.size())), spheres_(positions.size()),
           plans_(positions.size()), box_(box), sigma_base_(sigma0), rate_(rate) {
+        identity_.resize(positions.size());
         for (int i = 0; i < size(); ++i) {
             spheres_[i].r = positions[i];
             spheres_[i].v = velocities[i];
             grid_.insert(i, spheres_[i].cell = grid_.cell_of(positions[i]));
+            identity_[i] = i;
         }
         calendar_.reset(size(), 1.0, 0.0);
     }
@@ -261,17 +265,17 @@ public:
         return collisions;
     }
 
-    // Positions at the end, in [0, L)³ (a sphere may sit a round-off outside its cell).
+    // Positions at the end, in [0, L)³ (a sphere may sit a round-off outside its cell), in the
+    // order the spheres were given.
     std::vector<Vec3> positions() const {
-        std::vector<Vec3> out;
-        out.reserve(spheres_.size());
-        for (const Sphere& s : spheres_) {
-            Vec3 p = s.r;
+        std::vector<Vec3> out(spheres_.size());
+        for (int i = 0; i < size(); ++i) {
+            Vec3 p = spheres_[i].r;
             for (int a = 0; a < 3; ++a) {
                 p[a] -= box_ * std::floor(p[a] / box_);
                 if (p[a] >= box_) p[a] = 0.0;  // −tiny wraps to L in round-off
             }
-            out.push_back(p);
+            out[identity_[i]] = p;
         }
         return out;
     }
@@ -470,9 +474,32 @@ private:
         for (int i = 0; i < size(); ++i) {
             advance(i);
             spheres_[i].v = scale * spheres_[i].v;
-            ++spheres_[i].collisions;  // every pending prediction is now stale
         }
-        predict_all();
+        renumber_by_cell();
+        predict_all();  // every prediction is stale: new velocities, new numbers
+    }
+
+    // Spheres drift from the cells they were numbered by (several diameters over a growth), and
+    // the records of neighbouring cells then lie all over memory. Numbering them by cell again
+    // (cells in index order, a cell's spheres in their old order) keeps neighbours near in memory;
+    // done when every prediction is renewed anyway.
+    void renumber_by_cell() {
+        const std::size_t cells = static_cast<std::size_t>(grid_.per_side()) * grid_.per_side() * grid_.per_side();
+        std::vector<std::int64_t> start(cells + 1, 0);
+        for (const Sphere& s : spheres_) ++start[static_cast<std::size_t>(s.cell) + 1];
+        for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+        std::vector<Sphere> spheres(spheres_.size());
+        std::vector<int> identity(spheres_.size());
+        for (int i = 0; i < size(); ++i) {
+            const auto k = static_cast<std::size_t>(start[static_cast<std::size_t>(spheres_[i].cell)]++);
+            spheres[k] = spheres_[i];
+            spheres[k].collisions = 0;
+            identity[k] = identity_[i];
+        }
+        spheres_ = std::move(spheres);
+        identity_ = std::move(identity);
+        grid_.clear();
+        for (int i = 0; i < size(); ++i) grid_.insert(i, spheres_[i].cell);
     }
 
     double packing_fraction(double sigma) const {
@@ -482,6 +509,7 @@ private:
     CellGrid grid_;
     std::vector<Sphere> spheres_;
     std::vector<Plan> plans_;
+    std::vector<int> identity_;  // the index each sphere was given
     EventCalendar calendar_;
     double box_;
     double sigma_base_, time_base_ = 0.0, rate_;  // σ(t) = sigma_base_ + rate_ (t − time_base_)
