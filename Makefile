@@ -77,9 +77,11 @@ ci-study:
 
 test: check
 
-# Engine throughput: collisions per second and memory against N (not part of `make check`).
+# Engine throughput on the fluid: collisions per second, memory and the state timed (Q6, Z against
+# Carnahan-Starling) against N, every run from a fluid grown once per (N, phi) into out/bench/starts
+# (not part of `make check`).
 bench-engine: build
-	bench/engine.sh $(EDSIM) out/bench
+	bench/engine.sh $(EDSIM) $(EDSTAT) out/bench
 
 # Neighbour-list shells against cell lists over phi (the fit behind neighbour_shell's default).
 bench-shell: build

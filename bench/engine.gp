@@ -1,14 +1,17 @@
 # Collisions per second (top) and memory per sphere (bottom) against N (log axis) from
-# bench/engine.sh's table: one column per packing fraction, lines for elastic/sheared and
-# observers off/on, error bars the min-max of the repeats.
+# bench/engine.sh's table, whose columns are read by name from its header row: one column of
+# panels per packing fraction, lines for elastic/sheared and observers off/on, error bars the
+# min-max of the repeats.
 #   gnuplot -c bench/engine.gp TABLE STEM
 table = ARG1
 stem = ARG2
-phis = system(sprintf("awk '!/^#/ { print $2 }' '%s' | sort -u | tr '\\n' ' '", table))
+# awk over the table's rows, c["name"] the index of each column: ACTION on the header row, then PROGRAM
+rows(action, program) = sprintf("awk -F'\t' '/^#/ { next } !h { for (i = 1; i <= NF; i++) c[$i] = i; h = 1; %s next } %s' '%s'", action, program, table)
+phis = system(rows('', '{ print $c["phi"] }') . " | sort -u | tr '\\n' ' '")
 cpu = system(sprintf("sed -n '1s/.*cpu: //p' '%s'", table))
 n = words(phis)
-# rows of one (phi, case, observers): N, median, min, max, bytes per particle
-select(p, e, o) = sprintf("< awk '!/^#/ && $2 == \"%s\" && $3 == \"%s\" && $5 == \"%s\" { print $1, $6, $7, $8, $10 }' '%s'", p, e, o, table)
+# the header row and the rows of one (phi, restitution, observers), for plots by column name
+select(p, e, o) = '< ' . rows('print;', sprintf('$c["phi"] == "%s" && $c["restitution"] == "%s" && $c["observers"] == "%s"', p, e, o))
 set logscale x
 set xlabel 'N'
 set grid back lc rgb '#dddddd'
@@ -24,10 +27,10 @@ do for [pass = 1:2] {
   do for [k = 1:n] {
     p = word(phis, k)
     set title sprintf('{/Symbol f} = %s', p)
-    plot select(p, '1.0', 'off') using 1:2:3:4 with yerrorlines lc rgb '#1b63a5' pt 7 title 'elastic, engine alone', \
-         select(p, '0.9', 'off') using 1:2:3:4 with yerrorlines lc rgb '#c2410c' pt 5 title 'sheared e = 0.9, engine alone', \
-         select(p, '1.0', 'on') using 1:2:3:4 with yerrorlines lc rgb '#1b63a5' pt 6 dt 2 title 'elastic, observers on', \
-         select(p, '0.9', 'on') using 1:2:3:4 with yerrorlines lc rgb '#c2410c' pt 4 dt 2 title 'sheared, observers on'
+    plot select(p, '1.0', 'off') using 'N':'collisions_per_s_median':'collisions_per_s_min':'collisions_per_s_max' with yerrorlines lc rgb '#1b63a5' pt 7 title 'elastic, engine alone', \
+         select(p, '0.9', 'off') using 'N':'collisions_per_s_median':'collisions_per_s_min':'collisions_per_s_max' with yerrorlines lc rgb '#c2410c' pt 5 title 'sheared e = 0.9, engine alone', \
+         select(p, '1.0', 'on') using 'N':'collisions_per_s_median':'collisions_per_s_min':'collisions_per_s_max' with yerrorlines lc rgb '#1b63a5' pt 6 dt 2 title 'elastic, observers on', \
+         select(p, '0.9', 'on') using 'N':'collisions_per_s_median':'collisions_per_s_min':'collisions_per_s_max' with yerrorlines lc rgb '#c2410c' pt 4 dt 2 title 'sheared, observers on'
   }
   set ylabel 'bytes per sphere (peak RSS increment)'
   set logscale y
@@ -36,10 +39,10 @@ do for [pass = 1:2] {
   do for [k = 1:n] {
     p = word(phis, k)
     set title sprintf('{/Symbol f} = %s: memory', p)
-    plot select(p, '1.0', 'off') using 1:5 with linespoints lc rgb '#1b63a5' pt 7 title 'elastic, engine alone', \
-         select(p, '0.9', 'off') using 1:5 with linespoints lc rgb '#c2410c' pt 5 title 'sheared, engine alone', \
-         select(p, '1.0', 'on') using 1:5 with linespoints lc rgb '#1b63a5' pt 6 dt 2 title 'elastic, observers on', \
-         select(p, '0.9', 'on') using 1:5 with linespoints lc rgb '#c2410c' pt 4 dt 2 title 'sheared, observers on'
+    plot select(p, '1.0', 'off') using 'N':'bytes_per_particle' with linespoints lc rgb '#1b63a5' pt 7 title 'elastic, engine alone', \
+         select(p, '0.9', 'off') using 'N':'bytes_per_particle' with linespoints lc rgb '#c2410c' pt 5 title 'sheared, engine alone', \
+         select(p, '1.0', 'on') using 'N':'bytes_per_particle' with linespoints lc rgb '#1b63a5' pt 6 dt 2 title 'elastic, observers on', \
+         select(p, '0.9', 'on') using 'N':'bytes_per_particle' with linespoints lc rgb '#c2410c' pt 4 dt 2 title 'sheared, observers on'
   }
   unset multiplot
   unset output

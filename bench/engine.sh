@@ -1,80 +1,181 @@
 #!/usr/bin/env bash
-# Engine throughput: collisions per second and peak memory against N, elastic at rest and e = 0.9
-# sheared, at the packing fractions PHIS, with the observers off (the engine alone) and on (the
-# paper's sampling: psi and MSD every 0.005 by multiple-tau, thermo every 1, snapshots every 10).
-# Each run first melts the FCC start for MELT collisions per sphere (and, sheared, nears the steady
-# state); the rate is that of the COLLISIONS that follow, from the run's production wall time, so
-# that every N is timed on the fluid itself (the whole-run rate, set-up and melting included, is
-# the last column). Each point is run REPEATS times; the table gives the median and the min-max
-# range, the figure collisions per second against N. Usage: bench/engine.sh EDSIM OUTDIR
+# Engine throughput on the fluid: collisions per second and peak memory against N, elastic at rest
+# and e = 0.9 sheared at gamma-dot = 1, at the packing fractions PHIS, with the observers off (the
+# engine alone) and on (the paper's sampling: psi and MSD every 0.005 by multiple-tau, thermo every
+# 1, snapshots every 10).
+#
+# What is timed. For each (N, phi) a fluid is grown once, untimed: an edsim run with start =
+# "compressed" (Lubachevsky-Stillinger growth at growth_rate GROWTH_RATE) and RELAX collisions per
+# sphere of elastic dynamics at rest (+ 10 measured), which relax the glassy LS packing; its run
+# file is OUTDIR/starts/N<N>_phi<phi>.h5. Every timed run starts from that file's last frame
+# (start = "file", positions and velocities as they are), so the elastic and the sheared runs time
+# the same structure: elastic at rest (neighbours = "auto": lists from phi = 0.4 up, else cells)
+# after 1 collision per sphere, sheared (always cell lists) after EQUILIBRATION collisions per sphere
+# on the way to the sheared steady state. The rate is that of the COLLISIONS after it, from the
+# run's production wall time (edsim's "production P /s"); the start (reading and checking the file)
+# and the equilibration are not in it. Each point is run REPEATS times; the table gives the median
+# and the min-max range. The starts carry velocities and edsim uses them as they are, so the
+# repeats of a point are one trajectory, timed REPEATS times.
+#
+# What state was timed, from `edstat summary` of the point's last run: Q6 (global Steinhardt of the
+# final state: a fluid of 4000 spheres about 0.02, FCC 0.575), solid_fraction_max (when edstat
+# summary has that column, else "-"), Z = P/(rho T) over the timed collisions, and at rest Z_CS =
+# (1+phi+phi^2-phi^3)/(1-phi)^3 and Z/Z_CS (under shear Z is the sheared state's and those two are "-").
+#
+# Reuse of starts: a start is grown again when its file is missing, older than EDSIM, or older
+# than its config OUTDIR/starts/N<N>_phi<phi>.toml (rewritten only when its text changes, e.g. by
+# another GROWTH_RATE or RELAX); delete OUTDIR/starts to grow all of them again.
+#
+# How long: the default (SIZES to 10^6, PHIS 0.50, observers off and on, REPEATS 3, 4x10^6
+# collisions) makes 60 timed runs, about 20 minutes on one core of a 2-core EPYC, plus the growth
+# of the five starts the first time (about 15 minutes, most of it N = 10^6); peak memory about
+# 2 GB (N = 10^6 with observers on). Runs one process at a time.
+#
+# Usage: bench/engine.sh EDSIM EDSTAT OUTDIR
+#   environment: SIZES PHIS OBSERVERS REPEATS COLLISIONS EQUILIBRATION GROWTH_RATE RELAX
+# Writes OUTDIR/engine.tsv ('#' notes, a header row of column names, tab-separated rows),
+# OUTDIR/engine.{pdf,png} (bench/engine.gp), OUTDIR/configs/, OUTDIR/starts/.
 set -euo pipefail
+export LC_ALL=C
+if [ $# -ne 3 ]; then
+  echo "usage: bench/engine.sh EDSIM EDSTAT OUTDIR" >&2
+  exit 2
+fi
 edsim=$1
-out=$2
-sizes=${SIZES:-"500 4000 32000 256000"}
-phis=${PHIS:-"0.30 0.50 0.59"}
+edstat=$2
+out=$3
+sizes=${SIZES:-"500 4000 32000 256000 1000000"}
+phis=${PHIS:-"0.50"}
 observer_modes=${OBSERVERS:-"off on"}
 repeats=${REPEATS:-3}
-collisions=${COLLISIONS:-4000000}   # timed per run
-melt=${MELT:-20}                     # collisions per sphere before the timing starts
-mkdir -p "$out/configs"
+collisions=${COLLISIONS:-4000000}    # timed per run
+equilibration=${EQUILIBRATION:-20}   # collisions per sphere before the timing, sheared
+growth_rate=${GROWTH_RATE:-0.05}     # d/tau, the compressed start's (edsim's default)
+relax=${RELAX:-40}                   # collisions per sphere of elastic dynamics after the growth
+mkdir -p "$out/configs" "$out/starts"
+starts=$(cd "$out/starts" && pwd)
 table="$out/engine.tsv"
+work=$(mktemp -d "$out/engine.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+# The value of column NAME in the first row of an edstat table, "-" when the table has no such column.
+column() {
+  awk -F'\t' -v name="$2" '/^#/ { next } !header { for (i = 1; i <= NF; i++) if ($i == name) k = i; header = 1; next }
+    { print (k ? $k : "-"); exit }' "$1"
+}
+# The number a sed -E expression picks out of edsim's summary line; an error if it is not there.
+pick() {
+  local value
+  value=$(sed -nE "s/$2/\1/p" <<< "$1")
+  if ! [[ $value =~ ^[0-9.eE+-]+$ ]]; then
+    echo "bench: no number for /$2/ in edsim's summary line: $1" >&2
+    exit 1
+  fi
+  echo "$value"
+}
+median_of() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+fmt() { awk -v x="$1" -v f="$2" 'BEGIN { if (x == "-" || x == "nan") print "-"; else printf f "\n", x }'; }
+sample_off='[sample]\ncorrelator = "off"\nthermo_interval = 1e9\nsnapshot_interval = 1e9\n'
+sample_on='[sample]\ncorrelator = "multitau"\ninterval = 0.005\nthermo_interval = 1.0\nsnapshot_interval = 10.0\n'
+
+# grow_start N PHI: OUTDIR/starts/N<N>_phi<PHI>.h5, grown unless a current one is there.
+grow_start() {
+  local stem="$starts/N$1_phi$2"
+  printf "# the fluid every bench run of N = %s, phi = %s starts from (bench/engine.sh)\n[system]\nparticles = %s\npacking_fraction = %s\nstart = \"compressed\"\ngrowth_rate = %s\n[run]\nseed = 1\nequilibration = %s\nproduction = 10\nblocks = 1\ncheckpoint_interval = 0\n$sample_off" \
+    "$1" "$2" "$1" "$2" "$growth_rate" "$relax" > "$stem.toml.new"
+  if cmp -s "$stem.toml.new" "$stem.toml"; then rm "$stem.toml.new"; else mv "$stem.toml.new" "$stem.toml"; fi
+  if [ -e "$stem.h5" ] && [ "$stem.h5" -nt "$edsim" ] && [ "$stem.h5" -nt "$stem.toml" ]; then
+    echo "bench: N=$1 phi=$2: start $stem.h5 is current, reused" >&2
+    return
+  fi
+  echo "bench: N=$1 phi=$2: growing the start $stem.h5 (not timed)" >&2
+  "$edsim" run "$stem.toml" -o "$stem.h5" 2>&1 | tee "$stem.log" >&2
+  "$edstat" summary "$stem.h5" -o "$stem.summary.tsv"
+  echo "bench: N=$1 phi=$2: start Q6 $(column "$stem.summary.tsv" Q6), Z $(column "$stem.summary.tsv" Z) (Z_CS $(column "$stem.summary.tsv" Z_CS)) over its last 10 collisions per sphere" >&2
+}
+
+columns=(N phi restitution shear_rate observers neighbours collisions_per_s_median collisions_per_s_min
+  collisions_per_s_max peak_kib bytes_per_particle whole_run_collisions_per_s_median start_s_median Q6
+  solid_fraction_max Z Z_CS Z_over_Z_CS)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 {
-  echo "# edsim throughput, $(date -u +%F), cpu: ${cpu:-unknown}, $(nproc) cores, one core per run"
-  echo "# engine $("$edsim" --version)"
+  echo "# edsim throughput on the fluid, $(date -u +%F), cpu: ${cpu:-unknown}, $(nproc) cores, one run at a time"
+  echo "# engine $("$edsim" --version), analysis $("$edstat" --version)"
+  echo "# starts: for each (N, phi) one fluid, start = \"compressed\" (growth_rate $growth_rate) then $relax + 10 collisions per sphere elastic at rest, seed 1: OUTDIR/starts/; every run starts from its last frame (start = \"file\", its velocities)"
+  echo "# collisions_per_s: the production rate of $collisions collisions after 1 (elastic) or $equilibration (sheared) collisions per sphere; median, min, max of $repeats runs of one trajectory"
+  echo "# whole_run_collisions_per_s: the run's collisions over its whole wall time (start and equilibration included); start_s: edsim's set-up, reading and checking the start file"
+  echo "# neighbours: what neighbours = \"auto\" takes (lists at rest from phi = 0.4 up, cells under shear or below)"
   echo "# peak_kib: the process's peak resident memory, libraries included (about 15 MiB of it)"
   echo "# bytes_per_particle: (peak - peak of the smallest N) / (N - smallest N), the memory the engine adds per sphere"
   echo "# observers on: interval 0.005, multiple-tau 20 levels x 16 points (768 B per sphere per level reached: a run of T samples reaches about log2(T/16) levels), thermo 1.0, snapshots 10.0"
-  echo "# collisions_per_s: $collisions collisions after $melt per sphere of melting; whole_run_collisions_per_s: the run's collisions over its whole wall time"
-  echo "# columns: N phi restitution shear_rate observers collisions_per_s_median collisions_per_s_min collisions_per_s_max peak_kib bytes_per_particle whole_run_collisions_per_s_median"
+  echo "# the state timed (edstat summary of the last run): Q6 global Steinhardt of the final state; solid_fraction_max from edstat summary (\"-\" where it has no such column); Z = P/(rho T) over the timed collisions (under shear the sheared state's); Z_CS = (1+phi+phi^2-phi^3)/(1-phi)^3 and Z_over_Z_CS at rest only (\"-\" under shear)"
+  (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
 smallest=$(printf '%s\n' $sizes | sort -n | head -1)
-median_of() { awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 for phi in $phis; do
- for observers in $observer_modes; do
-  declare -A base_peak=()
-  for n in $sizes; do
-    for case in elastic sheared; do
-      if [ "$case" = elastic ]; then e=1.0; rate=0.0; else e=0.9; rate=1.0; fi
-      per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
-      config="$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
-      if [ "$observers" = off ]; then  # the engine alone: thermo and snapshots only at the start
-        sample='[sample]\ncorrelator = "off"\nthermo_interval = 1e9\nsnapshot_interval = 1e9\n'
-      else
-        sample='[sample]\ncorrelator = "multitau"\ninterval = 0.005\nthermo_interval = 1.0\nsnapshot_interval = 10.0\n'
-      fi
-      printf "[system]\nparticles = %s\npacking_fraction = %s\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = %s\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n$sample" \
-        "$n" "$phi" "$e" "$rate" "$melt" "$per_particle" > "$config"
-      rates=()
-      whole=()
-      peak=0
-      for _ in $(seq "$repeats"); do
-        line=$("$edsim" run "$config" -o "$out/run.h5" 2>&1 | grep 'collisions in')
-        whole+=("$(echo "$line" | sed -E 's/.*\(([0-9.e+]+) \/s; production.*/\1/')")
-        rates+=("$(echo "$line" | sed -E 's/.*; production ([0-9.e+]+) \/s\).*/\1/')")
-        kib=$(echo "$line" | sed -E 's/.*peak memory ([0-9]+) KiB.*/\1/')
-        [ "$kib" -gt "$peak" ] && peak=$kib
+  for n in $sizes; do grow_start "$n" "$phi"; done
+  for observers in $observer_modes; do
+    declare -A base_peak=()
+    for n in $sizes; do
+      for case in elastic sheared; do
+        if [ "$case" = elastic ]; then
+          e=1.0 rate=0.0 settle=1
+          neighbours=$(awk -v p="$phi" 'BEGIN { print (p >= 0.4) ? "lists" : "cells" }')
+        else
+          e=0.9 rate=1.0 settle=$equilibration neighbours=cells
+        fi
+        per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
+        config="$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
+        if [ "$observers" = off ]; then sample=$sample_off; else sample=$sample_on; fi
+        printf "[system]\nstart = \"file\"\nstart_file = \"%s\"\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = %s\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n$sample" \
+          "$starts/N${n}_phi${phi}.h5" "$e" "$rate" "$settle" "$per_particle" > "$config"
+        rates=() whole=() start=()
+        peak=0
+        for _ in $(seq "$repeats"); do
+          line=$("$edsim" run "$config" -o "$work/run.h5" --quiet 2>&1 | grep ' collisions in ')
+          whole+=("$(pick "$line" '.* collisions in [0-9.e+-]+ s \(([0-9.e+-]+) \/s;.*')")
+          rates+=("$(pick "$line" '.*; production ([0-9.e+-]+) \/s[;)].*')")
+          start+=("$(pick "$line" '.*; start ([0-9.e+-]+) s\).*')")
+          kib=$(pick "$line" '.*peak memory ([0-9]+) KiB.*')
+          [ "$kib" -gt "$peak" ] && peak=$kib
+        done
+        "$edstat" summary "$work/run.h5" -o "$work/summary.tsv"
+        q6=$(fmt "$(column "$work/summary.tsv" Q6)" %.4f)
+        solid=$(fmt "$(column "$work/summary.tsv" solid_fraction_max)" %.4f)
+        z=$(fmt "$(column "$work/summary.tsv" Z)" %.4f)
+        if [ "$case" = elastic ]; then
+          z_cs=$(awk -v p="$phi" 'BEGIN { printf "%.4f", (1 + p + p * p - p * p * p) / (1 - p) ^ 3 }')
+          z_ratio=$(awk -v z="$z" -v c="$z_cs" 'BEGIN { printf "%.4f", z / c }')
+        else
+          z_cs=- z_ratio=-
+        fi
+        sorted=$(printf '%s\n' "${rates[@]}" | sort -g)
+        median=$(median_of <<< "$sorted")
+        min=$(head -1 <<< "$sorted")
+        max=$(tail -1 <<< "$sorted")
+        whole_median=$(printf '%s\n' "${whole[@]}" | median_of)
+        start_median=$(printf '%s\n' "${start[@]}" | median_of)
+        if [ "$n" = "$smallest" ]; then
+          base_peak[$case]=$peak
+          bytes=-
+        else
+          bytes=$(awk -v k="$peak" -v b="${base_peak[$case]}" -v n="$n" -v s="$smallest" \
+            'BEGIN { printf "%.0f", (k - b) * 1024 / (n - s) }')
+        fi
+        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" "$rate" \
+          "$observers" "$neighbours" "$median" "$min" "$max" "$peak" "$bytes" "$whole_median" "$start_median" \
+          "$q6" "$solid" "$z" "$z_cs" "$z_ratio" >> "$table.partial"
+        echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s, peak $peak KiB, Q6 $q6, Z $z (Z_CS $z_cs)" >&2
       done
-      sorted=$(printf '%s\n' "${rates[@]}" | sort -g)
-      median=$(echo "$sorted" | median_of)
-      whole_median=$(printf '%s\n' "${whole[@]}" | sort -g | median_of)
-      min=$(echo "$sorted" | head -1)
-      max=$(echo "$sorted" | tail -1)
-      if [ "$n" = "$smallest" ]; then
-        base_peak[$case]=$peak
-        bytes=-
-      else
-        bytes=$(awk -v k="$peak" -v b="${base_peak[$case]}" -v n="$n" -v s="$smallest" \
-          'BEGIN { printf "%.0f", (k - b) * 1024 / (n - s) }')
-      fi
-      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" "$rate" "$observers" "$median" "$min" "$max" "$peak" "$bytes" "$whole_median" >> "$table.partial"
-      echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s, peak $peak KiB" >&2
     done
+    unset base_peak
   done
- done
 done
-rm -f "$out/run.h5"
 mv "$table.partial" "$table"
 echo "bench: wrote $table" >&2
+if [ "$(printf '%s\n' $sizes | sort -u | wc -l)" -lt 2 ]; then  # the memory panel needs two N
+  echo "bench: one N only, no figure" >&2
+  exit 0
+fi
 gnuplot -c "$(dirname "$0")/engine.gp" "$table" "$out/engine"
 echo "bench: wrote $out/engine.pdf and $out/engine.png" >&2
