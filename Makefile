@@ -7,6 +7,7 @@
 #   make rehash PRESET=…     rewrite that manifest after a deliberate change of results
 #   make all LAUNCH='srun -n1'   prefix every simulation (results do not depend on it)
 #   make bench               engine throughput (not part of `make check`)
+#   make bench-reference EDMD=/path/to/EDMD   edsim beside Smallenburg's EDMD, paired runs
 #   make mutants             mutation testing: does the suite catch each planted bug?
 #
 # Every target is a file that depends on what it is made from: a run on its config and the engine
@@ -31,7 +32,7 @@ EDPRESET := $(BUILD)/study/edpreset
 P := $(OUT)/$(PRESET)
 MANIFEST := figures/data-$(PRESET).sha256
 
-.PHONY: all study deps build check test bench-engine bench-shell bench-checkpoint bench mutants clean verify rehash ci-study FORCE
+.PHONY: all study deps build check test bench-engine bench-shell bench-checkpoint bench-reference bench mutants clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
 # `make all` runs the study on every core unless the caller chose the parallelism with -j. The
@@ -93,6 +94,17 @@ bench-checkpoint: build
 
 bench: bench-engine bench-shell bench-checkpoint
 
+# edsim beside Smallenburg's EDMD on the same fluid, paired runs (not part of `make bench`: it needs
+# a checkout of EDMD, e.g. git clone https://github.com/FSmallenburg/EDMD, which it builds in a copy
+# under out/bench/reference): make bench-reference EDMD=/path/to/EDMD
+ifneq ($(filter bench-reference,$(MAKECMDGOALS)),)
+ifeq ($(EDMD),)
+$(error bench-reference: say where a checkout of Smallenburg's EDMD is: make bench-reference EDMD=/path/to/EDMD (git clone https://github.com/FSmallenburg/EDMD))
+endif
+endif
+bench-reference: build
+	bench/reference.sh $(EDSIM) $(EDSTAT) $(EDMD) out/bench
+
 # Mutation testing (not part of make check): each mutant of tests/mutants/mutants.toml planted
 # alone in a copy under $(BUILD)/mutants, rebuilt and tested; a survivor is a hole in the suite.
 mutants: build
@@ -109,7 +121,7 @@ $(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # Goals that need no preset do not read (or make) the fragment.
-NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell bench-checkpoint mutants clean ci-study
+NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
 ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.
