@@ -21,6 +21,10 @@
 # final state: a fluid of 4000 spheres about 0.02, FCC 0.575), solid_fraction_max (when edstat
 # summary has that column, else "-"), Z = P/(rho T) over the timed collisions, and at rest Z_CS =
 # (1+phi+phi^2-phi^3)/(1-phi)^3 and Z/Z_CS (under shear Z is the sheared state's and those two are "-").
+# An edstat whose Q6 runs over all pairs (O(N^2): 256000 spheres take over ten minutes) would take
+# hours at N = 10^6, so a summary predicted (from the last one, as N^2) to take more than
+# SUMMARY_BUDGET seconds is skipped: Q6 and solid_fraction_max are "-" there, and Z is read from
+# the run file (h5dump) as edstat would compute it.
 #
 # Reuse of starts: a start is grown again when its file is missing, older than EDSIM, or older
 # than its config OUTDIR/starts/N<N>_phi<phi>.toml (rewritten only when its text changes, e.g. by
@@ -28,11 +32,12 @@
 #
 # How long: the default (SIZES to 10^6, PHIS 0.50, observers off and on, REPEATS 3, 4x10^6
 # collisions) makes 60 timed runs, about 20 minutes on one core of a 2-core EPYC, plus the growth
-# of the five starts the first time (about 15 minutes, most of it N = 10^6); peak memory about
-# 2 GB (N = 10^6 with observers on). Runs one process at a time.
+# of the five starts the first time (about 15 minutes, most of it N = 10^6) and the summaries
+# (with an O(N) Q6 seconds; with an O(N^2) one 15 s each at N = 32000, then skipped); peak
+# memory about 2 GB (N = 10^6 with observers on). Runs one process at a time.
 #
 # Usage: bench/engine.sh EDSIM EDSTAT OUTDIR
-#   environment: SIZES PHIS OBSERVERS REPEATS COLLISIONS EQUILIBRATION GROWTH_RATE RELAX
+#   environment: SIZES PHIS OBSERVERS REPEATS COLLISIONS EQUILIBRATION GROWTH_RATE RELAX SUMMARY_BUDGET
 # Writes OUTDIR/engine.tsv ('#' notes, a header row of column names, tab-separated rows),
 # OUTDIR/engine.{pdf,png} (bench/engine.gp), OUTDIR/configs/, OUTDIR/starts/.
 set -euo pipefail
@@ -44,7 +49,7 @@ fi
 edsim=$1
 edstat=$2
 out=$3
-sizes=${SIZES:-"500 4000 32000 256000 1000000"}
+sizes=$(printf '%s\n' ${SIZES:-500 4000 32000 256000 1000000} | sort -n | tr '\n' ' ')  # ascending
 phis=${PHIS:-"0.50"}
 observer_modes=${OBSERVERS:-"off on"}
 repeats=${REPEATS:-3}
@@ -52,28 +57,14 @@ collisions=${COLLISIONS:-4000000}    # timed per run
 equilibration=${EQUILIBRATION:-20}   # collisions per sphere before the timing, sheared
 growth_rate=${GROWTH_RATE:-0.05}     # d/tau, the compressed start's (edsim's default)
 relax=${RELAX:-40}                   # collisions per sphere of elastic dynamics after the growth
+summary_budget=${SUMMARY_BUDGET:-300}  # seconds an edstat summary may be predicted to take
 mkdir -p "$out/configs" "$out/starts"
 starts=$(cd "$out/starts" && pwd)
 table="$out/engine.tsv"
 work=$(mktemp -d "$out/engine.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-
-# The value of column NAME in the first row of an edstat table, "-" when the table has no such column.
-column() {
-  awk -F'\t' -v name="$2" '/^#/ { next } !header { for (i = 1; i <= NF; i++) if ($i == name) k = i; header = 1; next }
-    { print (k ? $k : "-"); exit }' "$1"
-}
-# The number a sed -E expression picks out of edsim's summary line; an error if it is not there.
-pick() {
-  local value
-  value=$(sed -nE "s/$2/\1/p" <<< "$1")
-  if ! [[ $value =~ ^[0-9.eE+-]+$ ]]; then
-    echo "bench: no number for /$2/ in edsim's summary line: $1" >&2
-    exit 1
-  fi
-  echo "$value"
-}
-median_of() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 fmt() { awk -v x="$1" -v f="$2" 'BEGIN { if (x == "-" || x == "nan") print "-"; else printf f "\n", x }'; }
 sample_off='[sample]\ncorrelator = "off"\nthermo_interval = 1e9\nsnapshot_interval = 1e9\n'
 sample_on='[sample]\ncorrelator = "multitau"\ninterval = 0.005\nthermo_interval = 1.0\nsnapshot_interval = 10.0\n'
@@ -90,8 +81,7 @@ grow_start() {
   fi
   echo "bench: N=$1 phi=$2: growing the start $stem.h5 (not timed)" >&2
   "$edsim" run "$stem.toml" -o "$stem.h5" 2>&1 | tee "$stem.log" >&2
-  "$edstat" summary "$stem.h5" -o "$stem.summary.tsv"
-  echo "bench: N=$1 phi=$2: start Q6 $(column "$stem.summary.tsv" Q6), Z $(column "$stem.summary.tsv" Z) (Z_CS $(column "$stem.summary.tsv" Z_CS)) over its last 10 collisions per sphere" >&2
+  echo "bench: N=$1 phi=$2: start Z $(z_of_run "$stem.h5" "$1") over its last 10 collisions per sphere" >&2
 }
 
 columns=(N phi restitution shear_rate observers neighbours collisions_per_s_median collisions_per_s_min
@@ -108,10 +98,11 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   echo "# peak_kib: the process's peak resident memory, libraries included (about 15 MiB of it)"
   echo "# bytes_per_particle: (peak - peak of the smallest N) / (N - smallest N), the memory the engine adds per sphere"
   echo "# observers on: interval 0.005, multiple-tau 20 levels x 16 points (768 B per sphere per level reached: a run of T samples reaches about log2(T/16) levels), thermo 1.0, snapshots 10.0"
-  echo "# the state timed (edstat summary of the last run): Q6 global Steinhardt of the final state; solid_fraction_max from edstat summary (\"-\" where it has no such column); Z = P/(rho T) over the timed collisions (under shear the sheared state's); Z_CS = (1+phi+phi^2-phi^3)/(1-phi)^3 and Z_over_Z_CS at rest only (\"-\" under shear)"
+  echo "# the state timed (edstat summary of the last run): Q6 global Steinhardt of the final state (\"-\" where the summary was skipped, predicted over SUMMARY_BUDGET = $summary_budget s); solid_fraction_max from edstat summary (\"-\" where it has no such column); Z = P/(rho T) over the timed collisions (under shear the sheared state's); Z_CS = (1+phi+phi^2-phi^3)/(1-phi)^3 and Z_over_Z_CS at rest only (\"-\" under shear)"
   (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
-smallest=$(printf '%s\n' $sizes | sort -n | head -1)
+smallest=$(printf '%s\n' $sizes | head -1)
+summary_s=0 summary_n=0  # the last edstat summary: its seconds and N
 for phi in $phis; do
   for n in $sizes; do grow_start "$n" "$phi"; done
   for observers in $observer_modes; do
@@ -139,10 +130,19 @@ for phi in $phis; do
           kib=$(pick "$line" '.*peak memory ([0-9]+) KiB.*')
           [ "$kib" -gt "$peak" ] && peak=$kib
         done
-        "$edstat" summary "$work/run.h5" -o "$work/summary.tsv"
-        q6=$(fmt "$(column "$work/summary.tsv" Q6)" %.4f)
-        solid=$(fmt "$(column "$work/summary.tsv" solid_fraction_max)" %.4f)
-        z=$(fmt "$(column "$work/summary.tsv" Z)" %.4f)
+        predicted=$(awk -v s="$summary_s" -v m="$summary_n" -v n="$n" 'BEGIN { printf "%.0f", m ? s * (n / m) ^ 2 : 0 }')
+        if [ "$predicted" -le "$summary_budget" ]; then
+          t0=$EPOCHREALTIME
+          "$edstat" summary "$work/run.h5" -o "$work/summary.tsv"
+          summary_s=$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN { print b - a }') summary_n=$n
+          q6=$(fmt "$(column "$work/summary.tsv" Q6)" %.4f)
+          solid=$(fmt "$(column "$work/summary.tsv" solid_fraction_max)" %.4f)
+          z=$(fmt "$(column "$work/summary.tsv" Z)" %.4f)
+        else
+          echo "bench: N=$n: edstat summary skipped (predicted ${predicted} s > SUMMARY_BUDGET $summary_budget s): no Q6, Z from the run file" >&2
+          q6=- solid=-
+          z=$(z_of_run "$work/run.h5" "$n")
+        fi
         if [ "$case" = elastic ]; then
           z_cs=$(awk -v p="$phi" 'BEGIN { printf "%.4f", (1 + p + p * p - p * p * p) / (1 - p) ^ 3 }')
           z_ratio=$(awk -v z="$z" -v c="$z_cs" 'BEGIN { printf "%.4f", z / c }')

@@ -37,7 +37,10 @@
 #     (c at the end - c at WARM) / (wall time between those two lines): its set-up (reading
 #     init.sph, lists, calendar) and its final snapshot are outside the window, as edsim's start is.
 # Whole-process rates (all collisions over the process's wall time, set-up included) are beside.
-# Z = P/(rho T): edsim's from edstat summary (the production pressure tensor); EDMD's the mean of
+# Z = P/(rho T): edsim's from edstat summary (the production pressure tensor; Q6 of its final state
+# beside), or, where that summary is predicted (as N^2 from the last) to take more than
+# SUMMARY_BUDGET seconds, as an edstat whose Q6 runs over all pairs does at N = 256000, from the
+# run file by h5dump, with Q6 "-"; EDMD's the mean of
 # its "Press:" values over the window (each the pressure over the tau before it) over rho, T = 1
 # (its printed T is beside: 1 exactly without the thermostat).
 #
@@ -46,7 +49,7 @@
 # the builds and EDMD's growths: about 8 minutes on one core of a 2-core EPYC.
 #
 # Usage: bench/reference.sh EDSIM EDSTAT EDMD_CHECKOUT OUTDIR
-#   environment: SIZES PHI REPEATS COLLISIONS WARM EDMD_THERMOSTAT
+#   environment: SIZES PHI REPEATS COLLISIONS WARM EDMD_THERMOSTAT SUMMARY_BUDGET
 # Writes OUTDIR/reference.tsv ('#' notes, a header row of column names, tab-separated rows) and
 # keeps the builds, snapshots, configs and logs in OUTDIR/reference/.
 set -euo pipefail
@@ -59,12 +62,13 @@ edsim=$(realpath "$1")
 edstat=$(realpath "$2")
 checkout=$3
 out=$4
-sizes=${SIZES:-"4000 32000 256000"}
+sizes=$(printf '%s\n' ${SIZES:-4000 32000 256000} | sort -n | tr '\n' ' ')  # ascending
 phi=${PHI:-0.50}
 repeats=${REPEATS:-3}
 collisions=${COLLISIONS:-4000000}   # at least this many timed per run
 warm=${WARM:-1}                     # tau of dynamics before the timing (an integer)
 thermostat=${EDMD_THERMOSTAT:-0}
+summary_budget=${SUMMARY_BUDGET:-300}  # seconds an edstat summary may be predicted to take
 for program in Grow/mdgrow.c Grow/Makefile Single/mdSingle.c Single/Makefile; do
   if ! [ -f "$checkout/$program" ]; then
     echo "bench: $checkout is not a checkout of Smallenburg's EDMD: no $program" >&2
@@ -87,20 +91,8 @@ sed_checked() {
     exit 1
   fi
 }
-median_of() { sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
-column() {  # column TABLE NAME: the value of column NAME in the first row of an edstat table
-  awk -F'\t' -v name="$2" '/^#/ { next } !header { for (i = 1; i <= NF; i++) if ($i == name) k = i; header = 1; next }
-    { print (k ? $k : "-"); exit }' "$1"
-}
-pick() {  # pick LINE SED_EXPRESSION: the number it picks from edsim's summary line
-  local value
-  value=$(sed -nE "s/$2/\1/p" <<< "$1")
-  if ! [[ $value =~ ^[0-9.eE+-]+$ ]]; then
-    echo "bench: no number for /$2/ in edsim's summary line: $1" >&2
-    exit 1
-  fi
-  echo "$value"
-}
+# shellcheck source=bench/lib.sh
+source "$(dirname "$0")/lib.sh"
 stats() {  # stats VALUE...: "median<TAB>min<TAB>max"
   local sorted
   sorted=$(printf '%s\n' "$@" | sort -g)
@@ -166,7 +158,7 @@ edmd_window() {
 columns=(N phi edsim_collisions_per_s_median edsim_collisions_per_s_min edsim_collisions_per_s_max
   edmd_collisions_per_s_median edmd_collisions_per_s_min edmd_collisions_per_s_max ratio_edsim_over_edmd
   edsim_whole_run_collisions_per_s_median edmd_whole_run_collisions_per_s_median edsim_start_s_median
-  edmd_setup_s_median edsim_collisions edmd_collisions Z_edsim Z_edmd T_edmd Z_CS)
+  edmd_setup_s_median edsim_collisions edmd_collisions Z_edsim Z_edmd T_edmd Z_CS Q6_edsim)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 edmd_version=$(git -C "$checkout" describe --always --dirty 2> /dev/null || echo "not a git checkout")
 z_cs=$(awk -v p="$phi" 'BEGIN { printf "%.4f", (1 + p + p * p - p * p * p) / (1 - p) ^ 3 }')
@@ -179,10 +171,11 @@ per_tau=$(awk -v p="$phi" 'BEGIN { pi = atan2(0, -1); print 2 * (6 * p / pi) * (
   echo "# timed: the collisions after $warm tau, over a window of whole tau holding at least $collisions (by the Enskog rate $per_tau per sphere and tau); medians, min, max of $repeats paired runs, edsim first"
   echo "# edsim_collisions_per_s: edsim's production rate; edmd_collisions_per_s: EDMD's collisions between its Simtime lines at $warm tau and the end over the wall time between them (line-buffered stdout, stamped on arrival)"
   echo "# whole_run: all collisions over the process's wall time; edsim_start_s: edsim's set-up; edmd_setup_s: from EDMD's launch to its first Simtime line"
-  echo "# edsim_collisions, edmd_collisions: collisions in the timed window of the last run; Z = P/(rho T) over the window: edsim by edstat summary, EDMD the mean of its Press over rho (T = 1; T_edmd its printed T); Z_CS Carnahan-Starling"
+  echo "# edsim_collisions, edmd_collisions: collisions in the timed window of the last run; Z = P/(rho T) over the window: edsim by edstat summary, EDMD the mean of its Press over rho (T = 1; T_edmd its printed T); Z_CS Carnahan-Starling; Q6_edsim of edsim's final state (\"-\": summary skipped, predicted over SUMMARY_BUDGET = $summary_budget s)"
   (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
 
+summary_s=0 summary_n=0  # the last edstat summary: its seconds and N
 for n in $sizes; do
   dir="$work/N$n"
   rm -rf "$dir"
@@ -223,8 +216,18 @@ for n in $sizes; do
     edmd_setup+=("$(awk -v a="$t0" -v b="$first" 'BEGIN { printf "%.3f", b - a }')")
     echo "bench: N=$n pair $k: edsim ${edsim_rates[-1]} /s, EDMD ${edmd_rates[-1]} /s" >&2
   done
-  "$edstat" summary "$dir/edsim.h5" -o "$dir/edsim-summary.tsv"
-  z_edsim=$(awk -v z="$(column "$dir/edsim-summary.tsv" Z)" 'BEGIN { printf "%.4f", z }')
+  predicted=$(awk -v s="$summary_s" -v m="$summary_n" -v n="$n" 'BEGIN { printf "%.0f", m ? s * (n / m) ^ 2 : 0 }')
+  if [ "$predicted" -le "$summary_budget" ]; then
+    t0=$EPOCHREALTIME
+    "$edstat" summary "$dir/edsim.h5" -o "$dir/edsim-summary.tsv"
+    summary_s=$(seconds_since "$t0") summary_n=$n
+    z_edsim=$(awk -v z="$(column "$dir/edsim-summary.tsv" Z)" 'BEGIN { printf "%.4f", z }')
+    q6_edsim=$(awk -v q="$(column "$dir/edsim-summary.tsv" Q6)" 'BEGIN { printf "%.4f", q }')
+  else
+    echo "bench: N=$n: edstat summary skipped (predicted ${predicted} s > SUMMARY_BUDGET $summary_budget s): Z from the run file, no Q6" >&2
+    z_edsim=$(z_of_run "$dir/edsim.h5" "$n")
+    q6_edsim=-
+  fi
   edsim_collisions=$(h5dump -d /parameters/counters/production_collisions -y -A 0 "$dir/edsim.h5" 2> /dev/null | awk '$1 == "DATA" { getline; print $1; exit }')
   rho=$(awk -v p="$phi" 'BEGIN { print 6 * p / atan2(0, -1) }')
   z_edmd=$(awk -v p="$press" -v r="$rho" 'BEGIN { printf "%.4f", p / r }')
@@ -232,10 +235,10 @@ for n in $sizes; do
   edsim_stats=$(stats "${edsim_rates[@]}")
   edmd_stats=$(stats "${edmd_rates[@]}")
   ratio=$(awk -v a="${edsim_stats%%$'\t'*}" -v b="${edmd_stats%%$'\t'*}" 'BEGIN { printf "%.3f", a / b }')
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$edsim_stats" "$edmd_stats" "$ratio" \
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$edsim_stats" "$edmd_stats" "$ratio" \
     "$(printf '%s\n' "${edsim_whole[@]}" | median_of)" "$(printf '%s\n' "${edmd_whole[@]}" | median_of)" \
     "$(printf '%s\n' "${edsim_start[@]}" | median_of)" "$(printf '%s\n' "${edmd_setup[@]}" | median_of)" \
-    "${edsim_collisions:--}" "$c" "$z_edsim" "$z_edmd" "$t_edmd" "$z_cs" >> "$table.partial"
+    "${edsim_collisions:--}" "$c" "$z_edsim" "$z_edmd" "$t_edmd" "$z_cs" "$q6_edsim" >> "$table.partial"
   echo "bench: N=$n: edsim ${edsim_stats%%$'\t'*} /s, EDMD ${edmd_stats%%$'\t'*} /s, ratio $ratio; Z edsim $z_edsim, EDMD $z_edmd (CS $z_cs)" >&2
 done
 mv "$table.partial" "$table"
