@@ -22,9 +22,9 @@
 # summary has that column, else "-"), Z = P/(rho T) over the timed collisions, and at rest Z_CS =
 # (1+phi+phi^2-phi^3)/(1-phi)^3 and Z/Z_CS (under shear Z is the sheared state's and those two are "-").
 # An edstat whose Q6 runs over all pairs (O(N^2): 256000 spheres take over ten minutes) would take
-# hours at N = 10^6, so a summary predicted (from the last one, as N^2) to take more than
-# SUMMARY_BUDGET seconds is skipped: Q6 and solid_fraction_max are "-" there, and Z is read from
-# the run file (h5dump) as edstat would compute it.
+# hours at N = 10^6, so a summary gets SUMMARY_BUDGET seconds (default 120); where it runs out, at
+# that N and above, Q6 and solid_fraction_max are "-" and Z is read from the run file (h5dump) as
+# edstat computes it.
 #
 # Reuse of starts: a start is grown again when its file is missing, older than EDSIM, or older
 # than its config OUTDIR/starts/N<N>_phi<phi>.toml (rewritten only when its text changes, e.g. by
@@ -33,7 +33,7 @@
 # How long: the default (SIZES to 10^6, PHIS 0.50, observers off and on, REPEATS 3, 4x10^6
 # collisions) makes 60 timed runs, about 20 minutes on one core of a 2-core EPYC, plus the growth
 # of the five starts the first time (about 15 minutes, most of it N = 10^6) and the summaries
-# (with an O(N) Q6 seconds; with an O(N^2) one 15 s each at N = 32000, then skipped); peak
+# (with an O(N) Q6 seconds; with an O(N^2) one 15 s each at N = 32000, then SUMMARY_BUDGET once); peak
 # memory about 2 GB (N = 10^6 with observers on). Runs one process at a time.
 #
 # Usage: bench/engine.sh EDSIM EDSTAT OUTDIR
@@ -57,7 +57,7 @@ collisions=${COLLISIONS:-4000000}    # timed per run
 equilibration=${EQUILIBRATION:-20}   # collisions per sphere before the timing, sheared
 growth_rate=${GROWTH_RATE:-0.05}     # d/tau, the compressed start's (edsim's default)
 relax=${RELAX:-40}                   # collisions per sphere of elastic dynamics after the growth
-summary_budget=${SUMMARY_BUDGET:-300}  # seconds an edstat summary may be predicted to take
+summary_budget=${SUMMARY_BUDGET:-120}  # seconds an edstat summary may take
 mkdir -p "$out/configs" "$out/starts"
 starts=$(cd "$out/starts" && pwd)
 table="$out/engine.tsv"
@@ -98,11 +98,10 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   echo "# peak_kib: the process's peak resident memory, libraries included (about 15 MiB of it)"
   echo "# bytes_per_particle: (peak - peak of the smallest N) / (N - smallest N), the memory the engine adds per sphere"
   echo "# observers on: interval 0.005, multiple-tau 20 levels x 16 points (768 B per sphere per level reached: a run of T samples reaches about log2(T/16) levels), thermo 1.0, snapshots 10.0"
-  echo "# the state timed (edstat summary of the last run): Q6 global Steinhardt of the final state (\"-\" where the summary was skipped, predicted over SUMMARY_BUDGET = $summary_budget s); solid_fraction_max from edstat summary (\"-\" where it has no such column); Z = P/(rho T) over the timed collisions (under shear the sheared state's); Z_CS = (1+phi+phi^2-phi^3)/(1-phi)^3 and Z_over_Z_CS at rest only (\"-\" under shear)"
+  echo "# the state timed (edstat summary of the last run): Q6 global Steinhardt of the final state (\"-\" where edstat summary ran out of SUMMARY_BUDGET = $summary_budget s: then Z from the run file); solid_fraction_max from edstat summary (\"-\" where it has no such column); Z = P/(rho T) over the timed collisions (under shear the sheared state's); Z_CS = (1+phi+phi^2-phi^3)/(1-phi)^3 and Z_over_Z_CS at rest only (\"-\" under shear)"
   (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
 smallest=$(printf '%s\n' $sizes | head -1)
-summary_s=0 summary_n=0  # the last edstat summary: its seconds and N
 for phi in $phis; do
   for n in $sizes; do grow_start "$n" "$phi"; done
   for observers in $observer_modes; do
@@ -130,16 +129,11 @@ for phi in $phis; do
           kib=$(pick "$line" '.*peak memory ([0-9]+) KiB.*')
           [ "$kib" -gt "$peak" ] && peak=$kib
         done
-        predicted=$(awk -v s="$summary_s" -v m="$summary_n" -v n="$n" 'BEGIN { printf "%.0f", m ? s * (n / m) ^ 2 : 0 }')
-        if [ "$predicted" -le "$summary_budget" ]; then
-          t0=$EPOCHREALTIME
-          "$edstat" summary "$work/run.h5" -o "$work/summary.tsv"
-          summary_s=$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN { print b - a }') summary_n=$n
+        if state_summary "$work/run.h5" "$n" "$work/summary.tsv"; then
           q6=$(fmt "$(column "$work/summary.tsv" Q6)" %.4f)
           solid=$(fmt "$(column "$work/summary.tsv" solid_fraction_max)" %.4f)
           z=$(fmt "$(column "$work/summary.tsv" Z)" %.4f)
         else
-          echo "bench: N=$n: edstat summary skipped (predicted ${predicted} s > SUMMARY_BUDGET $summary_budget s): no Q6, Z from the run file" >&2
           q6=- solid=-
           z=$(z_of_run "$work/run.h5" "$n")
         fi

@@ -33,3 +33,23 @@ z_of_run() {
       END { if (k != 11) { print "bench: z_of_run: unexpected h5dump output" > "/dev/stderr"; exit 1 }
             printf "%.4f\n", (v[1] + v[5] + v[9]) / 3 * v[11] / (n * v[10]) }'
 }
+
+# state_summary RUN.h5 N OUT.tsv: `edstat summary RUN.h5 -o OUT.tsv` within SUMMARY_BUDGET seconds
+# (uses the caller's $edstat and $summary_budget). An edstat whose Q6 runs over all pairs takes
+# over ten minutes at N = 256000 and hours at 10^6: when the summary runs out of time, status 1,
+# and no summary is tried again at that N or above. Any other failure of edstat stops the bench.
+summary_slow_from=0
+state_summary() {
+  if [ "$summary_slow_from" -gt 0 ] && [ "$2" -ge "$summary_slow_from" ]; then return 1; fi
+  local status=0
+  # shellcheck disable=SC2154  # edstat and summary_budget are the caller's
+  timeout "$summary_budget" "$edstat" summary "$1" -o "$3" || status=$?
+  if [ "$status" -eq 0 ]; then return 0; fi
+  if [ "$status" -eq 124 ]; then
+    summary_slow_from=$2
+    echo "bench: N=$2: edstat summary ran out of its SUMMARY_BUDGET of $summary_budget s; no more summaries from this N on" >&2
+    return 1
+  fi
+  echo "bench: edstat summary of $1 failed with status $status" >&2
+  exit "$status"
+}

@@ -38,9 +38,9 @@
 #     init.sph, lists, calendar) and its final snapshot are outside the window, as edsim's start is.
 # Whole-process rates (all collisions over the process's wall time, set-up included) are beside.
 # Z = P/(rho T): edsim's from edstat summary (the production pressure tensor; Q6 of its final state
-# beside), or, where that summary is predicted (as N^2 from the last) to take more than
-# SUMMARY_BUDGET seconds, as an edstat whose Q6 runs over all pairs does at N = 256000, from the
-# run file by h5dump, with Q6 "-"; EDMD's the mean of
+# beside), or, where that summary runs out of SUMMARY_BUDGET seconds (default 120; an edstat whose
+# Q6 runs over all pairs takes over ten minutes at N = 256000), from the run file by h5dump, with
+# Q6 "-"; EDMD's the mean of
 # its "Press:" values over the window (each the pressure over the tau before it) over rho, T = 1
 # (its printed T is beside: 1 exactly without the thermostat).
 #
@@ -68,7 +68,7 @@ repeats=${REPEATS:-3}
 collisions=${COLLISIONS:-4000000}   # at least this many timed per run
 warm=${WARM:-1}                     # tau of dynamics before the timing (an integer)
 thermostat=${EDMD_THERMOSTAT:-0}
-summary_budget=${SUMMARY_BUDGET:-300}  # seconds an edstat summary may be predicted to take
+summary_budget=${SUMMARY_BUDGET:-120}  # seconds an edstat summary may take
 for program in Grow/mdgrow.c Grow/Makefile Single/mdSingle.c Single/Makefile; do
   if ! [ -f "$checkout/$program" ]; then
     echo "bench: $checkout is not a checkout of Smallenburg's EDMD: no $program" >&2
@@ -171,11 +171,10 @@ per_tau=$(awk -v p="$phi" 'BEGIN { pi = atan2(0, -1); print 2 * (6 * p / pi) * (
   echo "# timed: the collisions after $warm tau, over a window of whole tau holding at least $collisions (by the Enskog rate $per_tau per sphere and tau); medians, min, max of $repeats paired runs, edsim first"
   echo "# edsim_collisions_per_s: edsim's production rate; edmd_collisions_per_s: EDMD's collisions between its Simtime lines at $warm tau and the end over the wall time between them (line-buffered stdout, stamped on arrival)"
   echo "# whole_run: all collisions over the process's wall time; edsim_start_s: edsim's set-up; edmd_setup_s: from EDMD's launch to its first Simtime line"
-  echo "# edsim_collisions, edmd_collisions: collisions in the timed window of the last run; Z = P/(rho T) over the window: edsim by edstat summary, EDMD the mean of its Press over rho (T = 1; T_edmd its printed T); Z_CS Carnahan-Starling; Q6_edsim of edsim's final state (\"-\": summary skipped, predicted over SUMMARY_BUDGET = $summary_budget s)"
+  echo "# edsim_collisions, edmd_collisions: collisions in the timed window of the last run; Z = P/(rho T) over the window: edsim by edstat summary, EDMD the mean of its Press over rho (T = 1; T_edmd its printed T); Z_CS Carnahan-Starling; Q6_edsim of edsim's final state (\"-\": edstat summary ran out of SUMMARY_BUDGET = $summary_budget s, Z from the run file)"
   (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
 
-summary_s=0 summary_n=0  # the last edstat summary: its seconds and N
 for n in $sizes; do
   dir="$work/N$n"
   rm -rf "$dir"
@@ -216,15 +215,10 @@ for n in $sizes; do
     edmd_setup+=("$(awk -v a="$t0" -v b="$first" 'BEGIN { printf "%.3f", b - a }')")
     echo "bench: N=$n pair $k: edsim ${edsim_rates[-1]} /s, EDMD ${edmd_rates[-1]} /s" >&2
   done
-  predicted=$(awk -v s="$summary_s" -v m="$summary_n" -v n="$n" 'BEGIN { printf "%.0f", m ? s * (n / m) ^ 2 : 0 }')
-  if [ "$predicted" -le "$summary_budget" ]; then
-    t0=$EPOCHREALTIME
-    "$edstat" summary "$dir/edsim.h5" -o "$dir/edsim-summary.tsv"
-    summary_s=$(seconds_since "$t0") summary_n=$n
+  if state_summary "$dir/edsim.h5" "$n" "$dir/edsim-summary.tsv"; then
     z_edsim=$(awk -v z="$(column "$dir/edsim-summary.tsv" Z)" 'BEGIN { printf "%.4f", z }')
     q6_edsim=$(awk -v q="$(column "$dir/edsim-summary.tsv" Q6)" 'BEGIN { printf "%.4f", q }')
   else
-    echo "bench: N=$n: edstat summary skipped (predicted ${predicted} s > SUMMARY_BUDGET $summary_budget s): Z from the run file, no Q6" >&2
     z_edsim=$(z_of_run "$dir/edsim.h5" "$n")
     q6_edsim=-
   fi
