@@ -49,7 +49,8 @@
 # the builds and EDMD's growths (N = 256000: 2-4 minutes), and with an edstat whose Q6 runs over
 # all pairs the 120 s SUMMARY_BUDGET at N = 256000: about 10 minutes on one core of a 2-core EPYC.
 # At N = 256000 the packing grown by EDMD is not quite relaxed after 1 tau (Z about 1 % above
-# Carnahan-Starling in both codes); WARM=5 relaxes it, at some 2x10^7 more collisions a run.
+# Carnahan-Starling in both codes, from 13.7 over the first tau); a larger WARM (5, say) relaxes it
+# further, at some 2x10^7 more collisions a run.
 #
 # Usage: bench/reference.sh EDSIM EDSTAT EDMD_CHECKOUT OUTDIR
 #   environment: SIZES PHI REPEATS COLLISIONS WARM EDMD_THERMOSTAT SUMMARY_BUDGET
