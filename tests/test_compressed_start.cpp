@@ -182,3 +182,33 @@ TEST(CompressedStart, CellListGrowthFollowsTheBruteForceGrowth) {
                     static_cast<long long>(oracle.collisions), worst);
     }
 }
+
+// Large systems (the start's N cap is gone): every gap open, no order. The bounds: a fluid of N
+// spheres has Q6 ≈ 0.6/√N... measured 0.01 at N = 4000 and 0.007 at 32000 (FCC: 0.575), so
+// Q6 ≤ 0.06 from N = 4000 and < 0.02 from 32000 (the bar) leave room for seeds, while a
+// packing that orders even locally (a few per cent of spheres solid-like) breaks them. Also the
+// determinism of the start at N = 4000.
+TEST(CompressedStart, LargeSystemsAreDisorderedWithEveryGapOpen) {
+    struct Case {
+        int n;
+        double phi, q6_bound;
+    };
+    for (const Case c : {Case{4000, 0.59, 0.06}, Case{32000, 0.59, 0.02}, Case{256000, 0.50, 0.02}}) {
+        auto config = test::make_config(c.n, c.phi, 1.0, 0.0, 3);
+        config.start = "compressed";
+        const double L = config.box_length();
+        const edmd::InitialState state = edmd::make_initial_state(config);
+        ASSERT_EQ(state.positions.size(), static_cast<std::size_t>(c.n));
+        const double closest = closest_pair_binned(state.positions, L);
+        EXPECT_GE(closest, 1.0) << "N = " << c.n;
+        for (const auto& p : state.positions)
+            for (int a = 0; a < 3; ++a) ASSERT_TRUE(p[a] >= 0.0 && p[a] < L) << "N = " << c.n;
+        const double q6 = global_q6(state.positions, L);
+        EXPECT_LT(q6, c.q6_bound) << "N = " << c.n << " phi " << c.phi;
+        std::printf("N = %d, phi %.2f: closest pair %.9f d, Q6 = %.4f\n", c.n, c.phi, closest, q6);
+        if (c.n == 4000) {
+            const edmd::InitialState again = edmd::make_initial_state(config);
+            for (int i = 0; i < c.n; ++i) ASSERT_EQ(again.positions[i].x, state.positions[i].x) << "sphere " << i;
+        }
+    }
+}
