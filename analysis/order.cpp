@@ -1,7 +1,5 @@
 #include "order.hpp"
 
-#include <gsl/gsl_sf_legendre.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -12,35 +10,17 @@ namespace analysis {
 
 namespace {
 
-// The separation from i to j through the nearest image, Lees–Edwards shift applied across y.
+// The separation from `from` to `to` through the nearest image, Lees–Edwards shift applied across y.
 Point separation(const Point& from, const Point& to, const Box& box) {
-    const double L = box.length;
-    double dx = to.x - from.x, dy = to.y - from.y, dz = to.z - from.z;
-    const double s = std::nearbyint(dy / L);
-    dy -= s * L;
-    dx -= s * box.offset;
-    dx -= L * std::nearbyint(dx / L);
-    dz -= L * std::nearbyint(dz / L);
-    return {dx, dy, dz};
+    const common::Separation d = common::nearest_image(to.x - from.x, to.y - from.y, to.z - from.z, box);
+    return {d.x, d.y, d.z};
 }
 
-// Σ over i's bonds of Y6m (m = 0..6), and the bond count.
-int local_q6m(const std::vector<Point>& positions, const Box& box, double cutoff, std::size_t i,
-              std::array<std::complex<double>, 7>& q) {
-    q.fill({0.0, 0.0});
-    int bonds = 0;
-    for (std::size_t j = 0; j < positions.size(); ++j) {
-        if (i == j) continue;
-        const Point d = separation(positions[i], positions[j], box);
-        const double r = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-        if (r >= cutoff || r == 0.0) continue;
-        // Clamp: round-off can push |cos θ| a hair past 1, where the Legendre function is undefined.
-        const double cos_theta = std::clamp(d.z / r, -1.0, 1.0);
-        const double phi = std::atan2(d.y, d.x);
-        for (int m = 0; m <= 6; ++m) q[m] += gsl_sf_legendre_sphPlm(6, m, cos_theta) * std::polar(1.0, m * phi);
-        ++bonds;
-    }
-    return bonds;
+std::vector<double> flatten(const std::vector<Point>& positions) {
+    std::vector<double> out;
+    out.reserve(3 * positions.size());
+    for (const Point& p : positions) out.insert(out.end(), {p.x, p.y, p.z});
+    return out;
 }
 
 double coordinate(const Point& p, char axis) { return axis == 'x' ? p.x : axis == 'y' ? p.y : p.z; }
@@ -48,43 +28,16 @@ double coordinate(const Point& p, char axis) { return axis == 'x' ? p.x : axis =
 }  // namespace
 
 double steinhardt_q6(const std::vector<Point>& positions, const Box& box, double cutoff) {
-    std::array<std::complex<double>, 7> total{}, local{};
+    const common::BondOrder order = common::bond_order(flatten(positions), box, cutoff);
+    common::Q6m total{};
     double bonds = 0.0;
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        bonds += local_q6m(positions, box, cutoff, i, local);
-        for (int m = 0; m <= 6; ++m) total[m] += local[m];
+        bonds += static_cast<double>(order.bonds(i));
+        for (int m = 0; m <= 6; ++m) total[m] += order.q[i][m];
     }
     if (bonds == 0.0) return std::nan("");
-    double sum = std::norm(total[0] / bonds);
-    for (int m = 1; m <= 6; ++m) sum += 2.0 * std::norm(total[m] / bonds);  // |Y_l,-m| = |Y_lm|
-    return std::sqrt(4.0 * std::numbers::pi / 13.0 * sum);
-}
-
-double crystal_fraction(const std::vector<Point>& positions, const Box& box, double cutoff) {
-    const std::size_t n = positions.size();
-    std::vector<std::array<std::complex<double>, 7>> q(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        local_q6m(positions, box, cutoff, i, q[i]);
-        double norm2 = std::norm(q[i][0]);
-        for (int m = 1; m <= 6; ++m) norm2 += 2.0 * std::norm(q[i][m]);
-        if (norm2 > 0)
-            for (auto& v : q[i]) v /= std::sqrt(norm2);
-    }
-    int crystal = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        int ordered = 0;
-        for (std::size_t j = 0; j < n; ++j) {
-            if (i == j) continue;
-            const Point d = separation(positions[i], positions[j], box);
-            if (d.x * d.x + d.y * d.y + d.z * d.z >= cutoff * cutoff) continue;
-            // Σ_m q_i,m q*_j,m over m = −6..6 is real: m = 0 plus twice the real parts of m > 0.
-            double dot = (q[i][0] * std::conj(q[j][0])).real();
-            for (int m = 1; m <= 6; ++m) dot += 2.0 * (q[i][m] * std::conj(q[j][m])).real();
-            if (dot > 0.7) ++ordered;
-        }
-        if (ordered >= 7) ++crystal;
-    }
-    return n ? static_cast<double>(crystal) / static_cast<double>(n) : std::nan("");
+    for (auto& v : total) v /= bonds;
+    return std::sqrt(4.0 * std::numbers::pi / 13.0 * common::q6m_norm2(total));
 }
 
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,

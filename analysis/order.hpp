@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "solid_order.hpp"
+
 namespace analysis {
 
 struct Point {
@@ -11,20 +13,15 @@ struct Point {
 };
 
 // The periodic box, sheared or not: images at y ± L are shifted by ± offset in x.
-struct Box {
-    double length = 0.0;
-    double offset = 0.0;  // Lees–Edwards offset (any representative modulo L)
-};
+using Box = common::PeriodicBox;
 
 // Global Steinhardt bond order Q6 (Steinhardt, Nelson & Ronchetti, PRB 28, 784 (1983)): bonds to
 // every neighbour closer than `cutoff`, Q6 = sqrt(4π/13 Σ_m |⟨Y6m⟩|²), the mean over all bonds.
-// Perfect FCC gives 0.5745; a fluid tends to 0 as 1/√bonds.
+// Perfect FCC gives 0.5745; a fluid tends to 0 as 1/√bonds. The bonds and their Y6m are those of
+// common::bond_order (a cell list: O(N)).
 double steinhardt_q6(const std::vector<Point>& positions, const Box& box, double cutoff = 1.4);
 
-// Fraction of crystal-like spheres (ten Wolde, Ruiz-Montero & Frenkel, J. Chem. Phys. 104, 9932
-// (1996)): normalised local q6m vectors; a bond is ordered when their dot product exceeds 0.7; a
-// sphere with at least 7 ordered bonds is crystal-like.
-double crystal_fraction(const std::vector<Point>& positions, const Box& box, double cutoff = 1.4);
+// The fraction of solid-like spheres (ten Wolde–Frenkel) is common::solid_fraction.
 
 // The paper's planar q6 in one slab: centres with |coordinate − centre| < thickness/2 along the
 // slab's normal are projected on the plane; bonds join pairs closer than `cutoff` in the plane;

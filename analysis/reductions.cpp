@@ -325,7 +325,7 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
             for (std::size_t i = 0; i < points.size(); ++i) points[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
             const Box box{L, frames.offsets[f]};
             global.push_back(steinhardt_q6(points, box, cutoff));
-            crystal.push_back(crystal_fraction(points, box, cutoff));
+            crystal.push_back(common::solid_fraction(flat, box, {.cutoff = cutoff}));
             for (int p = 0; p < 2; ++p)
                 for (const double c : centres) {
                     const PlanarOrder o = planar_q6(points, box, planes[p], c, thickness, cutoff);

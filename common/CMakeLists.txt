@@ -1,5 +1,5 @@
 # Small pieces the engine and the analysis share, knowing nothing of either.
-add_library(common STATIC h5file.cpp output_file.cpp sha256.cpp)
+add_library(common STATIC h5file.cpp output_file.cpp sha256.cpp solid_order.cpp)
 target_include_directories(common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(OpenSSL REQUIRED)
 target_link_libraries(common PUBLIC PkgConfig::HDF5 OpenSSL::Crypto)

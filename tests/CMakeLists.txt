@@ -28,7 +28,7 @@ add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURREN
 set_tests_properties(h5md_reader_opens_run_file PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
 
 # Analysis tests: statistics on synthetic data, and tables of real runs.
-add_executable(analysis_tests test_analysis.cpp)
+add_executable(analysis_tests test_analysis.cpp test_solid_order.cpp)
 target_link_libraries(analysis_tests PRIVATE analysis PkgConfig::GSL GTest::gtest_main)
 gtest_discover_tests(analysis_tests PROPERTIES LABELS unit)
 add_executable(edstat_tests test_edstat.cpp)

@@ -133,6 +133,12 @@ std::vector<analysis::Point> fcc(int k, double a) {
     return out;
 }
 
+std::vector<double> flat(const std::vector<analysis::Point>& points) {
+    std::vector<double> out;
+    for (const auto& p : points) out.insert(out.end(), {p.x, p.y, p.z});
+    return out;
+}
+
 }  // namespace
 
 TEST(Order, PerfectFccHasTheSteinhardtValue) {
@@ -142,7 +148,7 @@ TEST(Order, PerfectFccHasTheSteinhardtValue) {
     // Rigidly sheared by a whole lattice row, the images line up again: still perfect.
     EXPECT_NEAR(analysis::steinhardt_q6(fcc(5, a), {5 * a, a}), 0.5745, 0.001);
     // Every sphere of a perfect crystal is crystal-like.
-    EXPECT_EQ(analysis::crystal_fraction(fcc(5, a), {5 * a, 0.0}), 1.0);
+    EXPECT_EQ(common::solid_fraction(flat(fcc(5, a)), {5 * a, 0.0}), 1.0);
 }
 
 TEST(Order, RandomPointsHaveNoOrder) {
@@ -154,7 +160,7 @@ TEST(Order, RandomPointsHaveNoOrder) {
     gsl_rng_free(rng);
     // ~5000 bonds: the noise floor is ~ 1/√bonds ≈ 0.014.
     EXPECT_LT(analysis::steinhardt_q6(points, {L, 0.0}), 0.05);
-    EXPECT_LT(analysis::crystal_fraction(points, {L, 0.0}), 0.01);
+    EXPECT_LT(common::solid_fraction(flat(points), {L, 0.0}), 0.01);
 }
 
 namespace {

@@ -26,6 +26,12 @@ double closest_pair(const std::vector<edmd::Vec3>& r, double L) {
     return closest;
 }
 
+std::vector<double> flat(const std::vector<edmd::Vec3>& r) {
+    std::vector<double> xyz;
+    for (const auto& p : r) xyz.insert(xyz.end(), {p.x, p.y, p.z});
+    return xyz;
+}
+
 std::vector<analysis::Point> as_points(const std::vector<edmd::Vec3>& r) {
     std::vector<analysis::Point> points;
     for (const auto& p : r) points.push_back({p.x, p.y, p.z});
@@ -96,7 +102,7 @@ TEST(CompressedStart, HoldsNoSolidLikeSpheresWhereADisplacedLatticeIsSolid) {
     config.start = "compressed";
     const double L = config.box_length();
     const edmd::InitialState fluid = edmd::make_initial_state(config);
-    const double fluid_fraction = analysis::crystal_fraction(as_points(fluid.positions), {L, 0.0});
+    const double fluid_fraction = common::solid_fraction(flat(fluid.positions), {L, 0.0});
     config.start = "fcc";
     edmd::InitialState lattice = edmd::make_initial_state(config);
     gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -104,7 +110,7 @@ TEST(CompressedStart, HoldsNoSolidLikeSpheresWhereADisplacedLatticeIsSolid) {
     for (auto& p : lattice.positions)
         for (int a = 0; a < 3; ++a) p[a] = std::fmod(p[a] + gsl_ran_gaussian(rng, 0.05 / std::sqrt(3.0)) + L, L);
     gsl_rng_free(rng);
-    const double lattice_fraction = analysis::crystal_fraction(as_points(lattice.positions), {L, 0.0});
+    const double lattice_fraction = common::solid_fraction(flat(lattice.positions), {L, 0.0});
     std::printf("solid-like fraction: compressed fluid %.4f, displaced FCC %.4f\n", fluid_fraction, lattice_fraction);
     EXPECT_LT(fluid_fraction, 0.02);
     EXPECT_GT(lattice_fraction, 0.9);
