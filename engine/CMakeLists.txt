@@ -7,7 +7,7 @@ add_custom_target(engine_version_source
   COMMENT "engine version" VERBATIM)
 
 add_library(engine STATIC
-  calendar.cpp checkpoint.cpp compressed_start.cpp config.cpp correlator.cpp initial_state.cpp oracle.cpp progress.cpp run.cpp run_file.cpp simulation.cpp ${VERSION_SOURCE})
+  calendar.cpp checkpoint.cpp compressed_start.cpp crystallisation_watch.cpp config.cpp correlator.cpp initial_state.cpp oracle.cpp progress.cpp run.cpp run_file.cpp simulation.cpp ${VERSION_SOURCE})
 add_dependencies(engine engine_version_source)
 target_include_directories(engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(engine PUBLIC common PkgConfig::GSL PkgConfig::TOMLPP)

@@ -91,6 +91,13 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     double production_started = 0.0;  // seconds() when production began
     std::array<std::int64_t, 3> observed{};  // observations made of each kind (samples, thermo, frames)
 
+    // The crystallisation watch at time t >= sim.time() (the spheres extrapolated, the dynamics untouched).
+    const double box_length = config.box_length();
+    auto watch = [&](double t) {
+        return record_solid_fraction(run.solid_fraction, t, sim.counters().collisions,
+                                     [&] { return solid_fraction_at(sim, box_length, t); });
+    };
+
     // Everything that evolves, in one fixed order: the checkpoint's payload, after the wall time.
     const std::string config_sha256 = common::sha256_hex(config_text(config));
     auto transfer_run = [&](auto& archive) {
@@ -102,6 +109,8 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         transfer_snapshot(archive, run.production_start);
         archive.io(run.thermo);
         transfer_frames(archive, run.frames);
+        archive.io(run.solid_fraction);
+        archive.io(run.solid_fraction_blocks);
     };
     auto save = [&] {
         StateWriter out;
@@ -127,6 +136,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         if (!in.done()) throw CheckpointError(checkpoints.path + ": the checkpoint holds more than this config's state");
     } else {
         run.initial = take_snapshot(sim, sim.time(), false);
+        watch(sim.time());
     }
 
     // Checkpoints fall on fixed collision counts, so an interrupted and an uninterrupted run pass
@@ -163,6 +173,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     if (!averaging) {
         sim.begin_averaging();
         run.production_start = take_snapshot(sim, sim.time(), false);
+        watch(sim.time());
         averaging = true;
         production_started = seconds();
     }
@@ -172,12 +183,19 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     // sequence untouched.
     const double t0 = run.production_start.time;
     const std::int64_t first = run.production_start.collisions, target = first + run.production_collisions;
+    // The production block of a state `done` collisions into production (blocks − 1 is the last;
+    // the count reaches `blocks` when the last one ends), and the first `done` past block b: the end
+    // of block b, where block_of(done) > b (for b = blocks − 1 the end of production).
+    auto block_of = [&](std::int64_t done) { return done * config.blocks / run.production_collisions; };
+    auto block_end = [&](std::size_t b) {
+        return (static_cast<std::int64_t>(b + 1) * run.production_collisions + config.blocks - 1) / config.blocks;
+    };
+    std::int64_t next_block_end = block_end(run.solid_fraction_blocks.size());  // (beyond production once all are done)
     // The sample buffers exist only when a correlator reads them.
     std::vector<Vec3> velocity(exact || multitau ? n : 0), displacement(velocity.size());
     auto sample = [&](double t) {
         const std::int64_t done = sim.counters().collisions - first;
-        const int block = static_cast<int>(std::min<std::int64_t>(done * config.blocks / run.production_collisions,
-                                                                   config.blocks - 1));
+        const int block = static_cast<int>(std::min<std::int64_t>(block_of(done), config.blocks - 1));
         for (int id = 0; id < n; ++id) {
             velocity[id] = sim.fluctuating_velocity_at(id, t);
             displacement[id] = sim.affine_free_position_at(id, t);
@@ -201,6 +219,9 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
             throw SimulationError("the run has stored 8 GiB of snapshots (the temperature has moved far from its "
                                   "initial value, which set the estimate): raise [sample] snapshot_interval");
         run.frames.push_back(take_snapshot(sim, t));
+        const Snapshot& s = run.frames.back();
+        record_solid_fraction(run.solid_fraction, s.time, s.collisions,
+                              [&] { return solid_fraction_of(s.positions, box_length, s.offset); });
     };
     struct Observation {
         bool active;
@@ -219,12 +240,21 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
             for (double t = t0 + count * o.interval; t <= next_event; t = t0 + ++count * o.interval) o.observe(t);
         }
         sim.step();
+        // Before after_steps(), which may save a checkpoint: a resumed run must not lose this record.
+        // (One collision may end several blocks when there are fewer collisions than blocks.)
+        while (sim.counters().collisions - first >= next_block_end) {
+            const double value = watch(sim.time());
+            run.solid_fraction_blocks.push_back({sim.time(), sim.counters().collisions, value});
+            next_block_end = block_end(run.solid_fraction_blocks.size());
+        }
         after_steps();
     }
     if (exact) run.correlations = exact->sums();
     if (multitau) run.correlations = multitau->sums();
     run.production = sim.averages();
     run.final = take_snapshot(sim);
+    record_solid_fraction(run.solid_fraction, run.final.time, run.final.collisions,
+                          [&] { return solid_fraction_of(run.final.positions, box_length, run.final.offset); });
     run.counters = sim.counters();
     run.neighbour_shell = sim.neighbour_shell();
     run.wall_seconds = seconds();

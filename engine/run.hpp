@@ -11,6 +11,7 @@
 
 #include "config.hpp"
 #include "correlator.hpp"
+#include "crystallisation_watch.hpp"
 #include "simulation.hpp"
 
 namespace edmd {
@@ -43,6 +44,10 @@ struct RunResult {
     CorrelationSums correlations;  // ψ and MSD sums per block (empty when [sample] correlator = "off")
     std::vector<ThermoRecord> thermo;
     std::vector<Snapshot> frames;  // snapshots every snapshot_interval during production (the run file adds `final`)
+    // The crystallisation watch, in time order, one record per instant: the start, the start of
+    // production, every snapshot, every block's end, the final state.
+    std::vector<SolidFractionRecord> solid_fraction;
+    std::vector<SolidFractionRecord> solid_fraction_blocks;  // the record at each production block's end
     std::int64_t samples = 0;
     Counters counters;
     double neighbour_shell = 0.0;  // the shell of the neighbour lists the run used; 0: cell lists

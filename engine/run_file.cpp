@@ -5,6 +5,7 @@
 #include "h5file.hpp"
 #include "output_file.hpp"
 #include "sha256.hpp"
+#include "solid_order.hpp"
 
 namespace edmd {
 
@@ -146,6 +147,40 @@ void write_thermo(hid_t observables, const RunResult& run) {
            "kinetic + collisional pressure tensor averaged over the interval ending at the record");
 }
 
+// The crystallisation watch as two {step, time, value} series: every record, and the record at the
+// end of each production block (the last block's is the final state).
+void write_solid_fraction(hid_t results, const RunResult& run) {
+    const common::SolidRule rule;
+    auto series = [&](const std::string& name, const std::vector<SolidFractionRecord>& records,
+                      const std::string& description) {
+        const h5::Handle group = h5::create_group(results, name);
+        std::vector<std::int64_t> steps;
+        std::vector<double> times, values;
+        for (const SolidFractionRecord& r : records) {
+            steps.push_back(r.collisions);
+            times.push_back(r.time);
+            values.push_back(r.value);
+        }
+        const auto count = static_cast<hsize_t>(records.size());
+        h5::write(group, "step", steps, {count}, "collisions");
+        h5::write(group, "time", times, {count}, "tau");
+        h5::write(group, "value", values, {count}, "1");
+        h5::set_attribute(group, "description", description);
+        h5::set_attribute(group, "cutoff", rule.cutoff);
+        h5::set_attribute(group, "connection", rule.connection);
+        h5::set_attribute(group, "connections", std::vector<std::int32_t>{rule.connections});
+    };
+    const std::string definition =
+        "fraction of solid-like spheres (ten Wolde, Ruiz-Montero & Frenkel 1996): bonds below `cutoff` d, "
+        "normalised q6m vectors, a bond is solid where q6(i).q6*(j) > `connection`, a sphere solid with at "
+        "least `connections` solid bonds";
+    series("solid_fraction", run.solid_fraction,
+           definition + "; at the start (t = 0), the start of production, every snapshot, the end of every "
+                        "production block and the final state, in time order, one record per instant");
+    series("solid_fraction_block", run.solid_fraction_blocks,
+           definition + "; at the end of each production block (the last block's end is the final state)");
+}
+
 void write_parameters(hid_t file, const RunResult& run) {
     const h5::Handle parameters = h5::create_group(file, "parameters");
     const std::string text = config_text(run.config);
@@ -229,6 +264,7 @@ void write_observables(hid_t file, const RunResult& run) {
     }
 
     if (!run.thermo.empty()) write_thermo(observables, run);
+    write_solid_fraction(observables, run);
 
     const h5::Handle conservation = h5::create_group(observables, "conservation");
     h5::set_attribute(conservation, "description", "at the start, the start of production and the end");
