@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "blocks.hpp"
+#include "crystallisation.hpp"
 #include "fit.hpp"
 #include "order.hpp"
 
@@ -200,6 +201,10 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                    "one row per run; Z = P / (rho T) with P the trace/3 of the production pressure tensor; Z_CS "
                    "Carnahan-Starling (elastic runs only); mean_free_time = 1 / collision_rate per particle; "
                    "D from the MSD slope; Q6 global Steinhardt of the final state, crystallised if Q6 > 0.2; "
+                   "solid_fraction_max = the largest fraction of solid-like spheres (ten Wolde-Frenkel: q6.q6 > 0.7 "
+                   "on >= 7 bonds below 1.4 d) among the crystallisation watch's records from the start of "
+                   "production on; crystallised_at = the time of its first record, from t = 0 on, above " +
+                       format_number(crystallised_solid_fraction) + " (nan: none; an FCC start reads 0); "
                    "density_contrast = std/mean of the sphere count in 10 slabs across y of the final state "
                    "(clustering), beside density_contrast_random = sqrt(9/N) of a uniform random arrangement; "
                    "profile_deviation = rms over 10 slabs in y of the slab mean of v_x - shear_rate (y - L/2) in the "
@@ -211,7 +216,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                      {"Z", "1"},          {"Z_CS", "1"},        {"Pxx", "m/(d tau^2)"}, {"Pyy", "m/(d tau^2)"},
                      {"Pzz", "m/(d tau^2)"}, {"Pxy", "m/(d tau^2)"}, {"collision_rate", "1/tau"},
                      {"mean_free_time", "tau"}, {"mean_free_time_enskog", "tau"}, {"D", "d^2/tau"}, {"Q6", "1"},
-                     {"crystallised", "1"}, {"overlaps", "1"}, {"max_overlap", "d"}, {"density_contrast", "1"},
+                     {"crystallised", "1"}, {"solid_fraction_max", "1"}, {"crystallised_at", "tau"}, {"overlaps", "1"}, {"max_overlap", "d"}, {"density_contrast", "1"},
                      {"density_contrast_random", "1"}, {"profile_deviation", "d/tau"},
                      {"profile_deviation_random", "d/tau"}, {"collisions_per_s", "1/s"}, {"wall_s", "s"}};
     for (const RunData& run : runs) {
@@ -227,6 +232,11 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
         for (std::size_t i = 0; i < positions.size(); ++i)
             positions[i] = {t.final_positions[3 * i], t.final_positions[3 * i + 1], t.final_positions[3 * i + 2]};
         const double q6 = steinhardt_q6(positions, {t.box_length, t.final_offset});
+        const Crystallisation watch = crystallisation(solid_fraction_series(run));
+        if (!t.solid_fraction.present)
+            table.notes.push_back(std::filesystem::path(run.path).filename().string() +
+                                  ": no crystallisation watch in the file (an older edsim): solid fractions of its "
+                                  "stored snapshots instead, none at t = 0");
         table.row_labels.push_back(std::filesystem::path(run.path).stem().string());
         table.rows.push_back({phi, s.restitution, s.shear_rate, static_cast<double>(s.particles),
                               static_cast<double>(s.seed), run.temperature,
@@ -234,7 +244,8 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               pressure / (rho * run.temperature), z_cs, t.pressure[0], t.pressure[4], t.pressure[8],
                               t.pressure[1], t.collision_frequency, 1.0 / t.collision_frequency,
                               enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
-                              q6 > crystallised_q6 ? 1.0 : 0.0, static_cast<double>(t.overlaps), t.max_overlap,
+                              q6 > crystallised_q6 ? 1.0 : 0.0, watch.production_max, watch.crystallised_at,
+                              static_cast<double>(t.overlaps), t.max_overlap,
                               density_contrast(t.final_positions, t.box_length),
                               std::sqrt(9.0 / static_cast<double>(s.particles)),
                               profile_deviation(t.final_positions, t.final_velocities, t.box_length, s.shear_rate),

@@ -92,6 +92,23 @@ std::vector<double> read_box_edges(hid_t file, std::size_t frames, const std::st
     return edges;
 }
 
+// The crystallisation watch's records, when the file has them: step, time and value of one
+// length, at least one record.
+SolidFractionSeries read_solid_fraction(hid_t file, const std::string& path) {
+    SolidFractionSeries series;
+    series.production_start = read_integer(file, "/parameters/counters/equilibration_collisions", path);
+    if (!h5::exists(file, "/results/solid_fraction")) return series;
+    series.present = true;
+    const std::string where = path + ": /results/solid_fraction";
+    series.step = h5::read_int64s(file, "/results/solid_fraction/step");
+    series.time = h5::read_doubles(file, "/results/solid_fraction/time");
+    series.value = h5::read_doubles(file, "/results/solid_fraction/value");
+    if (series.time.empty()) throw InputError(where + "/time holds no records");
+    if (series.step.size() != series.time.size()) throw InputError(where + "/step does not match its time");
+    if (series.value.size() != series.time.size()) throw InputError(where + "/value does not match its time");
+    return series;
+}
+
 RunTotals read_totals(hid_t file, const StatePoint& state, const std::string& path) {
     RunTotals t;
     const auto pressure = h5::read_doubles(file, "/results/production/pressure_tensor");
@@ -112,6 +129,7 @@ RunTotals read_totals(hid_t file, const StatePoint& state, const std::string& pa
     const auto edges = read_box_edges(file, dims[0], path);
     t.box_length = edges[edges.size() - 9];
     t.final_offset = edges[edges.size() - 6];  // row (offset, L, 0) of the last frame
+    t.solid_fraction = read_solid_fraction(file, path);
     return t;
 }
 
@@ -148,6 +166,10 @@ Frames read_frames(const std::string& path) {
                                           positions.begin() + static_cast<std::ptrdiff_t>((f + 1) * frame));
         const auto edges = read_box_edges(file, dims[0], path);
         for (std::size_t f = 0; f < dims[0]; ++f) frames.offsets.push_back(edges[9 * f + 3]);
+        frames.steps = h5::read_int64s(file, "/particles/all/position/step");
+        frames.times = h5::read_doubles(file, "/particles/all/position/time");
+        if (frames.steps.size() != dims[0] || frames.times.size() != dims[0])
+            throw InputError(path + ": /particles/all/position/step or time does not match the frames");
         frames.box_length = edges[0];
     } catch (const h5::Error& e) {
         throw InputError(path + ": " + e.what());

@@ -27,6 +27,17 @@ struct Correlations {
     int components = 0;            // 9 for vacf, 3 for msd
 };
 
+// The crystallisation watch of a run (edsim's /results/solid_fraction): every record's collision
+// count, time and solid fraction, in time order, and the collision count at which production began
+// (/parameters/counters/equilibration_collisions). `present` is false for a run file of an engine
+// before the watch; production_start is read either way.
+struct SolidFractionSeries {
+    bool present = false;
+    std::vector<std::int64_t> step;
+    std::vector<double> time, value;
+    std::int64_t production_start = 0;
+};
+
 // What the summary table needs besides the correlations.
 struct RunTotals {
     double pressure[9] = {};         // production average, row-major
@@ -37,6 +48,7 @@ struct RunTotals {
     std::vector<double> final_positions;   // the last frame, [N][3]
     std::vector<double> final_velocities;  // the last frame, [N][3], lab frame
     double box_length = 0.0, final_offset = 0.0;
+    SolidFractionSeries solid_fraction;
 };
 
 struct RunData {
@@ -53,7 +65,8 @@ struct Frames {
     std::string path;
     StatePoint state;
     std::vector<std::vector<double>> positions;
-    std::vector<double> offsets;
+    std::vector<std::int64_t> steps;  // collisions
+    std::vector<double> times, offsets;
     double box_length = 0.0;
 };
 // Throws InputError naming the file when it is not an edsim run file or its snapshots are missing,

@@ -8,6 +8,7 @@
 #include <set>
 #include <utility>
 
+#include "crystallisation.hpp"
 #include "helpers.hpp"
 #include "run.hpp"
 #include "solid_order.hpp"
@@ -87,6 +88,20 @@ TEST(CrystallisationWatch, RecordsTheStartProductionEverySnapshotEveryBlockEndAn
 
     // And nothing else.
     EXPECT_EQ(series.size(), expected.size());
+
+    // The crystal reads crystalline from t = 0 on (FCC of 500 at phi = 0.5: 1 at the start, 0.64 .. 0.91
+    // once it vibrates, measured over 1000 collisions per sphere; the threshold is 0.1).
+    analysis::SolidFractionSeries s;
+    s.present = true;
+    s.production_start = run.equilibration_collisions;
+    for (const auto& r : series) {
+        s.step.push_back(r.collisions);
+        s.time.push_back(r.time);
+        s.value.push_back(r.value);
+    }
+    const analysis::Crystallisation c = analysis::crystallisation(s);
+    EXPECT_EQ(c.crystallised_at, 0.0);
+    EXPECT_GT(c.production_max, analysis::crystallised_solid_fraction);
 }
 
 TEST(CrystallisationWatch, WatchingOftenOrRarelyGivesTheSameTrajectoryBitForBit) {

@@ -12,12 +12,15 @@
 #include <tuple>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 
+#include "crystallisation.hpp"
 #include "damage_hdf5.hpp"
 #include "h5file.hpp"
 #include "output_file.hpp"
 #include "sha256.hpp"
+#include "solid_order.hpp"
 #include "table_reader.hpp"
 
 namespace fs = std::filesystem;
@@ -557,6 +560,109 @@ TEST_F(Edstat, RunFilesWithoutFramesOrWithEmptyDatasetsExitTwo) {
     }
     expect_refused(cases, dir_);
     for (const auto& path : {frameless, empty_t, empty_lag, keyless}) fs::remove(path);
+}
+
+// For the crystallisation watch, made only by the tests that read them (every test process of
+// this suite makes its own runs): the FCC start at phi = 0.5 (a superheated crystal over this
+// run), and the compressed (disordered) start at phi = 0.5 over 2000 collisions per sphere with a
+// snapshot every tau (about 20 collisions per sphere).
+fs::path watched_run(const fs::path& dir, const std::string& name) {
+    const fs::path out = dir / (name + ".h5"), config = dir / (name + ".toml");
+    if (fs::exists(out)) return out;
+    std::ofstream(config) << (name == "fcc50"
+                                  ? "[system]\nparticles = 500\npacking_fraction = 0.5\n[run]\nequilibration = 100\n"
+                                    "production = 500\nblocks = 5\nseed = 8\n[sample]\ncorrelator = \"off\"\n"
+                                  : "[system]\nparticles = 500\npacking_fraction = 0.5\nstart = \"compressed\"\n"
+                                    "[run]\nequilibration = 0\nproduction = 2000\nblocks = 20\nseed = 9\n"
+                                    "[sample]\nsnapshot_interval = 1.0\ncorrelator = \"off\"\n");
+    const std::string command = std::string(EDSIM_BINARY) + " run " + config.string() + " -o " + out.string() + " --quiet";
+    EXPECT_EQ(run_status(command), 0) << command;
+    return out;
+}
+
+// The watch's records of a run file, read here with HDF5 directly.
+std::vector<double> watch_values(const fs::path& path, const char* what = "value") {
+    const common::h5::Handle f = common::h5::open_file(path.string());
+    return common::h5::read_doubles(f, std::string("/results/solid_fraction/") + what);
+}
+
+TEST_F(Edstat, SummaryDatesCrystallisationFromTheWatch) {
+    const fs::path table = dir_ / "summary_watch.tsv";
+    const fs::path fcc50 = watched_run(dir_, "fcc50"), compressed50 = watched_run(dir_, "compressed50");
+    ASSERT_EQ(run_status(edstat("summary " + quoted(fcc50) + " " + quoted(compressed50) + " " +
+                                quoted(dir_ / "fluid.h5") + " " + quoted(dir_ / "crystal.h5") + " -o " + quoted(table))),
+              0);
+    const Rows t = read_table(table);
+    ASSERT_EQ(t.rows.size(), 4u);
+    const double threshold = analysis::crystallised_solid_fraction;
+    // FCC at phi = 0.5: crystalline from the start (the perfect lattice reads 1; measured 0.6 .. 0.9
+    // once it vibrates), so crystallised_at is the first record's time, 0.
+    EXPECT_EQ(t.at(0, "crystallised_at"), 0.0);
+    EXPECT_GT(t.at(0, "solid_fraction_max"), threshold);
+    EXPECT_LE(t.at(0, "solid_fraction_max"), 1.0);
+    EXPECT_EQ(watch_values(fcc50).front(), 1.0);
+    // The compressed fluid at phi = 0.5 never passes the threshold over 2000 collisions per sphere
+    // (measured at N = 500 over 2×10⁴ collisions per sphere, two seeds: at most 1 %, five spheres;
+    // the threshold is 10 %).
+    EXPECT_TRUE(std::isnan(t.at(1, "crystallised_at"))) << t.at(1, "crystallised_at");
+    EXPECT_LT(t.at(1, "solid_fraction_max"), threshold);
+    const std::vector<double> values = watch_values(compressed50), times = watch_values(compressed50, "time");
+    EXPECT_GT(values.size(), 50u) << "a record per snapshot, about one per tau";
+    EXPECT_EQ(times.front(), 0.0);
+    for (std::size_t k = 0; k < values.size(); ++k) EXPECT_LT(values[k], threshold) << "record at t = " << times[k];
+    EXPECT_EQ(t.at(1, "solid_fraction_max"), *std::max_element(values.begin(), values.end()));
+    // FCC at phi = 0.3 melts in its equilibration: crystallised at 0 (the lattice start), but no
+    // production record is solid; FCC at phi = 0.55 stays a crystal.
+    EXPECT_EQ(t.at(2, "crystallised_at"), 0.0);
+    EXPECT_LT(t.at(2, "solid_fraction_max"), threshold);
+    EXPECT_EQ(t.at(3, "crystallised_at"), 0.0);
+    EXPECT_GT(t.at(3, "solid_fraction_max"), 0.5);
+    // The final-frame verdict stays beside the watch's.
+    EXPECT_EQ(t.at(0, "crystallised"), 1.0);
+    EXPECT_EQ(t.at(1, "crystallised"), 0.0);
+}
+
+TEST_F(Edstat, SummaryOfARunFileWithoutTheWatchUsesItsSnapshots) {
+    // A run file of an engine before the watch: the solid fraction of each stored frame instead,
+    // and a note that says so.
+    const fs::path old = dir_ / "before_watch.h5", table = dir_ / "summary_old.tsv";
+    damaged_copy(watched_run(dir_, "fcc50"), old, [](hid_t f) {
+        ASSERT_GE(H5Ldelete(f, "/results/solid_fraction", H5P_DEFAULT), 0);
+        ASSERT_GE(H5Ldelete(f, "/results/solid_fraction_block", H5P_DEFAULT), 0);
+    });
+    ASSERT_EQ(run_status(edstat("summary " + quoted(old) + " -o " + quoted(table))), 0);
+    EXPECT_NE(file_bytes(table).find("before_watch.h5: no crystallisation watch"), std::string::npos) << file_bytes(table);
+    const Rows t = read_table(table);
+    const common::h5::Handle f = common::h5::open_file(old.string());
+    std::vector<hsize_t> dims;
+    const std::vector<double> positions = common::h5::read_doubles(f, "/particles/all/position/value", &dims);
+    const std::vector<double> times = common::h5::read_doubles(f, "/particles/all/position/time");
+    const std::vector<double> edges = common::h5::read_doubles(f, "/particles/all/box/edges/value");
+    double most = 0.0, first = std::nan("");
+    for (std::size_t frame = 0; frame < dims[0]; ++frame) {
+        const std::span<const double> xyz(positions.data() + frame * dims[1] * 3, dims[1] * 3);
+        const double value = common::solid_fraction(xyz, {edges[9 * frame], edges[9 * frame + 3]});
+        most = std::max(most, value);
+        if (std::isnan(first) && value > analysis::crystallised_solid_fraction) first = times[frame];
+    }
+    EXPECT_EQ(t.at(0, "solid_fraction_max"), most);
+    EXPECT_EQ(t.at(0, "crystallised_at"), first);
+    EXPECT_GT(first, 0.0) << "no record at t = 0 then: the first snapshot is at the start of production";
+    EXPECT_EQ(t.at(0, "crystallised_at"), times.front());
+}
+
+TEST_F(Edstat, ADamagedWatchIsRefusedNamingIt) {
+    const fs::path empty = dir_ / "empty_watch.h5", short_values = dir_ / "short_watch.h5";
+    const fs::path fcc50 = watched_run(dir_, "fcc50");
+    damaged_copy(fcc50, empty, [](hid_t f) {
+        replace_with_empty(f, "/results/solid_fraction/time", {0});
+        replace_with_empty(f, "/results/solid_fraction/value", {0});
+    });
+    damaged_copy(fcc50, short_values, [](hid_t f) { replace_with_empty(f, "/results/solid_fraction/value", {0}); });
+    expect_refused({{"summary " + quoted(empty), "empty_watch.h5", "/results/solid_fraction/time holds no records"},
+                    {"summary " + quoted(short_values), "short_watch.h5", "/results/solid_fraction/value does not match"}},
+                   dir_);
+    for (const auto& path : {empty, short_values}) fs::remove(path);
 }
 
 TEST_F(Edstat, RunsThatDifferInAnyStateKeyAreNotPooled) {

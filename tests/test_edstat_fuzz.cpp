@@ -87,6 +87,8 @@ const std::vector<std::pair<std::string, std::set<std::string>>> deleted_links =
     {"/particles/all/position/value", every_command},
     {"/particles/all/velocity/value", run_readers},
     {"/particles/all/box/edges/value", every_command},
+    {"/parameters/counters/equilibration_collisions", run_readers},  // where production began, for the watch
+    {"/results/solid_fraction/step", run_readers},
 };
 
 // Datasets replaced by empty ones of the same rank (a run cut short before its first snapshot,
@@ -105,6 +107,7 @@ const std::vector<Emptied> emptied_datasets = {
     {"/parameters/counters/max_overlap", {0}, run_readers},
     {"/results/vacf/lag", {0}, {"vacf"}},
     {"/results/msd/lag", {0}, run_readers},
+    {"/results/solid_fraction/time", {0}, run_readers},
 };
 
 // Replaces the dataset `name` of the file at `path` by an empty one of shape `dims`, of doubles.

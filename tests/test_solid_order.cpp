@@ -1,6 +1,6 @@
 // common/solid_order: the Y_6m kernel against GSL, the cell-list bonds and solid-like spheres against
 // the brute-force oracle bit for bit (fluid, FCC, displaced FCC, sheared boxes, boxes of one and of
-// three cells a side), and the two readings a crystallisation watch rests on: a displaced FCC
+// three cells a side), and the two readings the crystallisation watch rests on: a displaced FCC
 // lattice is solid, random spheres are not.
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "crystallisation.hpp"
 #include "solid_order.hpp"
 #include "solid_order_oracle.hpp"
 
@@ -157,11 +158,11 @@ TEST(SolidOrder, DisplacedFccIsSolidRandomSpheresAreNot) {
     EXPECT_EQ(common::solid_fraction(fcc(5, a), {5 * a, 0.0}), 1.0);
     EXPECT_GE(common::solid_fraction(displaced(fcc(5, a), 0.05, 11), {5 * a, 0.0}), 0.99);
     // Random sequential addition at phi = 0.3 (RSA jams at 0.38): no order beyond excluded
-    // volume (measured: no solid sphere of 1000; a dense fluid reads below 1 %).
+    // volume; far below the watch's threshold of 0.1 (measured: no solid sphere of 1000).
     const double L = std::cbrt(1000 * std::numbers::pi / (6.0 * 0.3));
     const double fraction = common::solid_fraction(random_spheres(1000, L, 12), {L, 0.0});
     std::printf("random sequential addition, phi 0.3: solid fraction %.4f\n", fraction);
-    EXPECT_LT(fraction, 0.01);
+    EXPECT_LT(fraction, analysis::crystallised_solid_fraction);
 }
 
 TEST(SolidOrder, RunsOnALargeSystem) {
