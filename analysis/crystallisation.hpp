@@ -24,8 +24,10 @@ inline constexpr double crystallised_solid_fraction = 0.1;
 SolidFractionSeries solid_fraction_series(const RunData& run);
 
 struct Crystallisation {
-    double production_max = 0.0;  // the largest solid fraction of the records from the start of production on; NaN if none
-    double crystallised_at = 0.0; // the time of the first record above the threshold, from t = 0 on; NaN if none
+    // The largest solid fraction of the records from the start of production on; NaN if none.
+    double production_max = 0.0;
+    // The time of the first record above the threshold, from t = 0 on; NaN if none.
+    double crystallised_at = 0.0;
 };
 Crystallisation crystallisation(const SolidFractionSeries& series, double threshold = crystallised_solid_fraction);
 

@@ -38,9 +38,8 @@ namespace {
 //   P_6^4 = (945/2)(11x² − 1) sin⁴θ,            P_6^5 = −10395 x sin⁵θ,  P_6^6 = 10395 sin⁶θ,
 // and K_m = F_m √(13/(4π) (6−m)!/(6+m)!), evaluated once in double precision (a test compares
 // every Y_6m with GSL's):
-constexpr double y6_constant[7] = {0.06356920226762842, -0.41197551630114077, 0.3256952429338579,
-                                   -0.6513904858677158, 0.35678126285399797,  -1.673452458100098,
-                                   0.48308411358006625};
+constexpr double y6_constant[7] = {0.06356920226762842, -0.41197551630114077, 0.3256952429338579, -0.6513904858677158,
+                                   0.35678126285399797, -1.673452458100098,   0.48308411358006625};
 
 }  // namespace
 
@@ -167,7 +166,8 @@ SlotBonds slot_bonds(std::span<const double> positions, const PeriodicBox& box, 
     // exactly in the prefilter's inline arithmetic (which holds below 2^51).
     const double far = 1099511627776.0 * box.length;
     for (const double v : positions)
-        if (!(std::fabs(v) < far)) throw std::invalid_argument("bond_order: a coordinate is not finite or lies 2^40 boxes away");
+        if (!(std::fabs(v) < far))
+            throw std::invalid_argument("bond_order: a coordinate is not finite or lies 2^40 boxes away");
     SlotBonds out;
     out.list = make_cell_list(positions, box, cutoff);
     const CellList& list = out.list;
@@ -278,7 +278,8 @@ BondOrder bond_order(std::span<const double> positions, const PeriodicBox& box, 
         const std::int32_t i = list.sphere[k];
         out.q[i] = bonds.q[k];
         std::int64_t at = out.begin[i];
-        for (std::int64_t b = bonds.begin[k]; b < bonds.begin[k + 1]; ++b) out.index[at++] = list.sphere[bonds.neighbour[b]];
+        for (std::int64_t b = bonds.begin[k]; b < bonds.begin[k + 1]; ++b)
+            out.index[at++] = list.sphere[bonds.neighbour[b]];
     }
     return out;
 }

@@ -13,9 +13,9 @@
 namespace test {
 
 struct BruteForceOrder {
-    std::vector<common::Q6m> q;   // unnormalised Σ Y_6m per sphere
-    std::vector<int> bonds;       // bonds per sphere
-    std::vector<int> solid_bonds; // solid bonds per sphere
+    std::vector<common::Q6m> q;    // unnormalised Σ Y_6m per sphere
+    std::vector<int> bonds;        // bonds per sphere
+    std::vector<int> solid_bonds;  // solid bonds per sphere
     double solid_fraction = 0.0;
 };
 

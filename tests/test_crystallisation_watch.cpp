@@ -54,8 +54,8 @@ TEST(CrystallisationWatch, RecordsTheStartProductionEverySnapshotEveryBlockEndAn
     EXPECT_EQ(series.front().value, edmd::solid_fraction_of(start.positions, L, 0.0));
     EXPECT_EQ(series.front().value, 1.0);
 
-    std::set<Instant> expected = {{0.0, 0}, {run.production_start.time, run.production_start.collisions},
-                                  {run.final.time, run.final.collisions}};
+    std::set<Instant> expected = {
+        {0.0, 0}, {run.production_start.time, run.production_start.collisions}, {run.final.time, run.final.collisions}};
     EXPECT_EQ(run.production_start.collisions, run.equilibration_collisions);
     EXPECT_TRUE(has_record(series, run.production_start.time, run.production_start.collisions)) << "production start";
 

@@ -33,7 +33,9 @@ std::vector<double> fcc(int k, double a) {
 }
 
 // The FCC cell edge at packing fraction phi: 4 spheres of volume π/6 per a³.
-double fcc_edge(double phi) { return std::cbrt(4.0 * std::numbers::pi / (6.0 * phi)); }
+double fcc_edge(double phi) {
+    return std::cbrt(4.0 * std::numbers::pi / (6.0 * phi));
+}
 
 // Every coordinate moved by a Gaussian of rms `rms` / √3 per axis (rms `rms` in all), not wrapped
 // back into the box: the routine must take coordinates anywhere.
@@ -56,7 +58,8 @@ std::vector<double> random_spheres(int n, double L, unsigned seed, double offset
         const double p[3] = {L * gsl_rng_uniform(rng), L * gsl_rng_uniform(rng), L * gsl_rng_uniform(rng)};
         bool free = true;
         for (std::size_t j = 0; free && j < xyz.size(); j += 3) {
-            const common::Separation d = common::nearest_image(xyz[j] - p[0], xyz[j + 1] - p[1], xyz[j + 2] - p[2], box);
+            const common::Separation d =
+                common::nearest_image(xyz[j] - p[0], xyz[j + 1] - p[1], xyz[j + 2] - p[2], box);
             free = d.x * d.x + d.y * d.y + d.z * d.z >= 1.0;
         }
         if (free) xyz.insert(xyz.end(), {p[0], p[1], p[2]});
@@ -100,7 +103,7 @@ TEST(SolidOrder, Y6mMatchesGslsSphericalHarmonics) {
         gsl_ran_dir_3d(rng, &d.x, &d.y, &d.z);
         const double r = 0.9 + 0.5 * gsl_rng_uniform(rng);
         d = {r * d.x, r * d.y, r * d.z};
-        if (trial == 0) d = {0.0, 0.0, r};   // the poles, where sin θ = 0
+        if (trial == 0) d = {0.0, 0.0, r};  // the poles, where sin θ = 0
         if (trial == 1) d = {0.0, 0.0, -r};
         common::Q6m q{};
         common::add_y6m(d, r, q);
@@ -122,8 +125,10 @@ TEST(SolidOrder, NearestImageIsExactlyAntisymmetric) {
     gsl_rng_set(rng, 9);
     const common::PeriodicBox box{8.06, 3.3};
     for (int trial = 0; trial < 1000; ++trial) {
-        const double dx = 16 * gsl_rng_uniform(rng) - 8, dy = 16 * gsl_rng_uniform(rng) - 8, dz = 16 * gsl_rng_uniform(rng) - 8;
-        const common::Separation a = common::nearest_image(dx, dy, dz, box), b = common::nearest_image(-dx, -dy, -dz, box);
+        const double dx = 16 * gsl_rng_uniform(rng) - 8, dy = 16 * gsl_rng_uniform(rng) - 8,
+                     dz = 16 * gsl_rng_uniform(rng) - 8;
+        const common::Separation a = common::nearest_image(dx, dy, dz, box),
+                                 b = common::nearest_image(-dx, -dy, -dz, box);
         EXPECT_EQ(a.x, -b.x);
         EXPECT_EQ(a.y, -b.y);
         EXPECT_EQ(a.z, -b.z);
