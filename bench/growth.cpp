@@ -13,6 +13,7 @@
 
 #include "compressed_start.hpp"
 #include "order.hpp"
+#include "solid_order.hpp"
 #include "simulation.hpp"
 
 int main(int argc, char** argv) {
@@ -35,10 +36,14 @@ int main(int argc, char** argv) {
                 const double seconds =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
                 std::vector<analysis::Point> points;
-                for (const auto& p : start.positions) points.push_back({p.x, p.y, p.z});
+                std::vector<double> xyz;
+                for (const auto& p : start.positions) {
+                    points.push_back({p.x, p.y, p.z});
+                    xyz.insert(xyz.end(), {p.x, p.y, p.z});
+                }
                 std::printf("%g\t%.2f\t%.3f\t%.1f\t%.4f\t%.4f\tgrown\n", rate, phi, seconds,
                             static_cast<double>(start.collisions) / n, analysis::steinhardt_q6(points, {box, 0.0}),
-                            analysis::crystal_fraction(points, {box, 0.0}));
+                            common::solid_fraction(xyz, {box, 0.0}));
             } catch (const edmd::SimulationError& e) {
                 const std::string message = e.what();
                 const auto at = message.find("phi = ");

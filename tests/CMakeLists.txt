@@ -9,7 +9,7 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 # Physics tests: small systems, statistical tolerances stated beside each assertion.
 add_executable(physics_tests test_oracle.cpp test_conservation.cpp test_equation_of_state.cpp test_cooling.cpp
   test_shear.cpp test_robustness.cpp test_observers.cpp test_compressed_start.cpp test_checkpoint.cpp
-  test_independent_oracle.cpp)
+  test_independent_oracle.cpp test_crystallisation_watch.cpp)
 # (analysis only for its Q6, to judge the compressed start's structure)
 target_link_libraries(physics_tests PRIVATE engine analysis GTest::gtest_main)
 gtest_discover_tests(physics_tests PROPERTIES LABELS physics DISCOVERY_TIMEOUT 30)
@@ -35,7 +35,7 @@ add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURREN
 set_tests_properties(h5md_reader_opens_run_file PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
 
 # Analysis tests: statistics on synthetic data, and tables of real runs.
-add_executable(analysis_tests test_analysis.cpp)
+add_executable(analysis_tests test_analysis.cpp test_solid_order.cpp)
 target_link_libraries(analysis_tests PRIVATE analysis PkgConfig::GSL GTest::gtest_main)
 gtest_discover_tests(analysis_tests PROPERTIES LABELS unit)
 add_executable(edstat_tests test_edstat.cpp)
