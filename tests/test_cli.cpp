@@ -279,3 +279,31 @@ TEST_F(Cli, SameSeedGivesTheSameBytesAndAnotherSeedOtherResults) {
               common::h5::read_doubles(fc, "/particles/all/velocity/value"));
     EXPECT_EQ(common::h5::read_int64s(fc, "/parameters/seed").at(0), 2);
 }
+
+// A long compressed start (10^5 spheres: tens of seconds of growth) reports its progress and stops
+// on SIGTERM like the dynamics do, with exit 130; with no checkpoint yet it says so instead of
+// proposing --resume, and leaves nothing behind.
+TEST_F(Cli, TerminatedDuringTheCompressedStartStopsAndLeavesNothing) {
+    const std::string config = write_config("grow.toml",
+                                            "[system]\nparticles = 100000\npacking_fraction = 0.5\nstart = \"compressed\"\n"
+                                            "[run]\nequilibration = 1\nproduction = 1\nblocks = 1\n"
+                                            "[sample]\ncorrelator = \"off\"\n");
+    const fs::path out = dir_ / "grow.h5", err = dir_ / "grow.err";
+    const pid_t pid = spawn_edsim({"run", config, "-o", out.string()}, err);
+    bool growing = false;
+    for (int poll = 0; poll < 1200 && !growing; ++poll) {  // up to two minutes on a loaded machine
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        growing = read_bytes(err).find("compressed start, phi = ") != std::string::npos;
+    }
+    ASSERT_TRUE(growing) << "no progress line from the growth: " << read_bytes(err);
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130) << read_bytes(err);
+    EXPECT_NE(read_bytes(err).find("while making the compressed start; nothing was saved yet"), std::string::npos)
+        << read_bytes(err);
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(dir_ / "grow.h5.checkpoint"));
+    EXPECT_FALSE(fs::exists(dir_ / "grow.h5.partial"));
+}
