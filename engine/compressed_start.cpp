@@ -130,16 +130,24 @@ Vec3 nearest_image(Vec3 d, double box) {
     return d;
 }
 
-// The positions reordered cell by cell (cells in index order, spheres within a cell in their old
-// order), so that spheres near in space are near in memory.
-std::vector<Vec3> sorted_by_cell(const std::vector<Vec3>& positions, const CellGrid& grid) {
+// Where each item goes when items are ordered by cell (cells in index order, items within a cell
+// in their old order): a counting sort, so that spheres near in space are near in memory.
+std::vector<std::size_t> places_in_cell_order(const std::vector<int>& cell_of_item, const CellGrid& grid) {
     const std::size_t cells = static_cast<std::size_t>(grid.per_side()) * grid.per_side() * grid.per_side();
-    std::vector<std::int64_t> start(cells + 1, 0);
-    std::vector<int> cell(positions.size());
-    for (std::size_t i = 0; i < positions.size(); ++i) ++start[(cell[i] = grid.cell_of(positions[i])) + 1];
+    std::vector<std::size_t> start(cells + 1, 0);
+    for (const int c : cell_of_item) ++start[static_cast<std::size_t>(c) + 1];
     for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    std::vector<std::size_t> place(cell_of_item.size());
+    for (std::size_t i = 0; i < cell_of_item.size(); ++i) place[i] = start[static_cast<std::size_t>(cell_of_item[i])]++;
+    return place;
+}
+
+std::vector<Vec3> sorted_by_cell(const std::vector<Vec3>& positions, const CellGrid& grid) {
+    std::vector<int> cell(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i) cell[i] = grid.cell_of(positions[i]);
+    const std::vector<std::size_t> place = places_in_cell_order(cell, grid);
     std::vector<Vec3> out(positions.size());
-    for (std::size_t i = 0; i < positions.size(); ++i) out[start[cell[i]]++] = positions[i];
+    for (std::size_t i = 0; i < positions.size(); ++i) out[place[i]] = positions[i];
     return out;
 }
 
@@ -484,14 +492,13 @@ private:
     // (cells in index order, a cell's spheres in their old order) keeps neighbours near in memory;
     // done when every prediction is renewed anyway.
     void renumber_by_cell() {
-        const std::size_t cells = static_cast<std::size_t>(grid_.per_side()) * grid_.per_side() * grid_.per_side();
-        std::vector<std::int64_t> start(cells + 1, 0);
-        for (const Sphere& s : spheres_) ++start[static_cast<std::size_t>(s.cell) + 1];
-        for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+        std::vector<int> cell(spheres_.size());
+        for (int i = 0; i < size(); ++i) cell[i] = spheres_[i].cell;
+        const std::vector<std::size_t> place = places_in_cell_order(cell, grid_);
         std::vector<Sphere> spheres(spheres_.size());
         std::vector<int> identity(spheres_.size());
         for (int i = 0; i < size(); ++i) {
-            const auto k = static_cast<std::size_t>(start[static_cast<std::size_t>(spheres_[i].cell)]++);
+            const std::size_t k = place[i];
             spheres[k] = spheres_[i];
             spheres[k].collisions = 0;
             identity[k] = identity_[i];
