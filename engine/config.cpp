@@ -92,7 +92,7 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::multitau_levels, 1, 60, false, false, {}},
         {"sample", "multitau_points", "1", "values per level of the multiple-tau correlator",
          &RunConfig::multitau_points, 4, 1024, false, false, {}},
-        {"sample", "multitau_averaging", "1", "samples averaged into one value of the next level",
+        {"sample", "multitau_averaging", "1", "m: level l correlates lags j m^l (positions decimated, velocities averaged over m^l samples)",
          &RunConfig::multitau_averaging, 2, 16, false, false, {}},
     };
     return table;

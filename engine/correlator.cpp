@@ -1,7 +1,8 @@
 #include "correlator.hpp"
 
+#include <algorithm>
 #include <stdexcept>
-#include <type_traits>
+#include <string>
 
 namespace edmd {
 
@@ -13,173 +14,303 @@ void CorrelationSums::resize(int block_count) {
     origins.assign(n, 0);
 }
 
-void CorrelationSums::save(StateWriter& out) const { transfer(out, *this); }
-void CorrelationSums::restore(StateReader& in) { transfer(in, *this); }
-
 namespace {
 
-constexpr std::size_t lanes = 4;
+constexpr std::size_t lanes = 16;
+// Spheres summed together: a tile's rings (a few tens of kB at the paper's shape) stay in the
+// first- and second-level caches while every lag of the batch passes over them.
+constexpr std::size_t tile = 256;
 
-// A list of per-level rings or sums: the shape comes from the config, so only the values are
-// stored; a ring not yet reached is stored empty.
-void io_columns(StateWriter& out, const SampleColumns& sample) { out.put(sample.values); }
+// Sixteen lanes of single precision as one value (GCC's vector extension): the operations are
+// lane by lane, so AVX-512 does one instruction where SSE does four, with the same bits.
+typedef float Lanes __attribute__((vector_size(lanes * sizeof(float))));
 
-void io_columns(StateReader& in, SampleColumns& sample) {
-    const std::size_t expected = sample.values.size();
-    in.get(sample.values);
-    if (sample.values.size() != expected) throw CheckpointError("checkpoint: the correlator does not match the config's");
+// Sixteen floats from a column (64-byte aligned: the columns are whole lanes of a 64-byte aligned
+// array). A macro, not a function: a function returning a 64-byte vector has an ABI that depends on
+// the target, which GCC warns about for the baseline clone.
+#define LOAD_LANES(column, at) (*reinterpret_cast<const Lanes*>((column) + (at)))
+
+typedef double HalfLanes __attribute__((vector_size(lanes / 2 * sizeof(double))));
+typedef double Quarter __attribute__((vector_size(lanes / 4 * sizeof(double))));
+typedef double Eighth __attribute__((vector_size(lanes / 8 * sizeof(double))));
+
+// Adds the double sum of the 16 lanes of each of the 12 partial sums to out, in a fixed tree
+// (lane l with l + 8, then with l + 4, l + 2, l + 1).
+void add_lanes(const Lanes (&partial)[12], double* out) {
+    for (int c = 0; c < 12; ++c) {
+        typedef float Half __attribute__((vector_size(lanes / 2 * sizeof(float))));
+        Half low, high;
+        __builtin_memcpy(&low, &partial[c], sizeof low);
+        __builtin_memcpy(&high, reinterpret_cast<const char*>(&partial[c]) + sizeof low, sizeof high);
+        const HalfLanes eight = __builtin_convertvector(low, HalfLanes) + __builtin_convertvector(high, HalfLanes);
+        const Quarter four = Quarter{eight[0], eight[1], eight[2], eight[3]} + Quarter{eight[4], eight[5], eight[6], eight[7]};
+        const Eighth two = Eighth{four[0], four[1]} + Eighth{four[2], four[3]};
+        out[c] += two[0] + two[1];
+    }
+}
+
+// The nine products a_a b_b and the three squares of d into the partial sums.
+inline void add_term(Lanes (&partial)[12], const Lanes (&a)[3], const Lanes (&b)[3], const Lanes (&d)[3]) {
+    for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) partial[3 * p + q] += a[p] * b[q];
+    for (int c = 0; c < 3; ++c) partial[9 + c] += d[c] * d[c];
+}
+
+// Level 0, lag j: for each sample s of the batch, now[t] points at the columns of s (Δu, then D,
+// each three columns `stride` apart) and now[t − j] at those of s − j; the sums are Δu_a(s) Δu_b(s − j) and (D(s) − D(s − j))². Compiled for
+// AVX-512, AVX2 and the baseline and picked at load time; no product is fused into an addition
+// (-ffp-contract=off), so all three give the same bits.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void sum_sampled(const Columns* now, std::size_t count, std::size_t lag, std::size_t stride, std::size_t begin,
+                 std::size_t end, double* out) {
+    Lanes partial[12] = {};
+    for (std::size_t t = 0; t < count; ++t) {
+        const float* const u = now[t][0];
+        const float* const d = now[t][1];
+        const float* const older_u = (&now[t] - lag)[0][0];
+        const float* const older_d = (&now[t] - lag)[0][1];
+        for (std::size_t i = begin; i < end; i += lanes) {
+            Lanes a[3], b[3], dd[3];
+            for (int c = 0; c < 3; ++c) {
+                a[c] = LOAD_LANES(u + c * stride, i);
+                b[c] = LOAD_LANES(older_u + c * stride, i);
+                dd[c] = LOAD_LANES(d + c * stride, i) - LOAD_LANES(older_d + c * stride, i);
+            }
+            add_term(partial, a, b, dd);
+        }
+    }
+    add_lanes(partial, out);
+}
+
+// Level l > 0, window W = m^l samples: terms point at the D columns of (s, s − W, s − jW,
+// s − (j + 1)W), each three columns `stride` apart, and give the
+// window displacements a = D(s) − D(s − W), b = D(s − jW) − D(s − (j + 1)W), their products a_a b_b
+// (W²δ² times the product of the window-averaged Δu) and (D(s) − D(s − jW))².
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void sum_windowed(const Term* terms, std::size_t count, std::size_t stride, std::size_t begin, std::size_t end,
+                  double* out) {
+    Lanes partial[12] = {};
+    for (std::size_t t = 0; t < count; ++t) {
+        const Term p = terms[t];
+        for (std::size_t i = begin; i < end; i += lanes) {
+            Lanes a[3], b[3], d[3];
+            for (int c = 0; c < 3; ++c) {
+                const Lanes now = LOAD_LANES(p[0] + c * stride, i), then = LOAD_LANES(p[2] + c * stride, i);
+                a[c] = now - LOAD_LANES(p[1] + c * stride, i);
+                b[c] = then - LOAD_LANES(p[3] + c * stride, i);
+                d[c] = now - then;
+            }
+            add_term(partial, a, b, d);
+        }
+    }
+    add_lanes(partial, out);
 }
 
 }  // namespace
 
-SampleColumns::SampleColumns(int particle_count)
-    : particles(particle_count),
-      stride((static_cast<std::size_t>(particle_count) + lanes - 1) / lanes * lanes),
-      values(components * stride, 0.0) {}
-
-void SampleColumns::assign(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement) {
-    for (int i = 0; i < particles; ++i)
-        for (int axis = 0; axis < 3; ++axis) {
-            values[axis * stride + i] = velocity[i][axis];
-            values[(3 + axis) * stride + i] = displacement[i][axis];
-        }
-}
-
-// Compiled twice, for AVX2 and for the baseline, and picked at load time: the lanes are written
-// out, so both versions do the same additions in the same order and give the same bits.
-__attribute__((target_clones("avx2", "default")))
-void accumulate_pair(const SampleColumns& newer, const SampleColumns& older, double* vacf9, double* msd3) {
-    const std::size_t n = newer.stride;
-    const double* ax = newer.column(0); const double* ay = newer.column(1); const double* az = newer.column(2);
-    const double* bx = older.column(0); const double* by = older.column(1); const double* bz = older.column(2);
-    const double* dn0 = newer.column(3); const double* dn1 = newer.column(4); const double* dn2 = newer.column(5);
-    const double* do0 = older.column(3); const double* do1 = older.column(4); const double* do2 = older.column(5);
-    double v[9][lanes] = {}, m[3][lanes] = {};
-    for (std::size_t i = 0; i < n; i += lanes)
-        for (std::size_t l = 0; l < lanes; ++l) {
-            const std::size_t k = i + l;
-            v[0][l] += ax[k] * bx[k]; v[1][l] += ax[k] * by[k]; v[2][l] += ax[k] * bz[k];
-            v[3][l] += ay[k] * bx[k]; v[4][l] += ay[k] * by[k]; v[5][l] += ay[k] * bz[k];
-            v[6][l] += az[k] * bx[k]; v[7][l] += az[k] * by[k]; v[8][l] += az[k] * bz[k];
-            const double d0 = dn0[k] - do0[k], d1 = dn1[k] - do1[k], d2 = dn2[k] - do2[k];
-            m[0][l] += d0 * d0;
-            m[1][l] += d1 * d1;
-            m[2][l] += d2 * d2;
-        }
-    for (int c = 0; c < 9; ++c) vacf9[c] += (v[c][0] + v[c][1]) + (v[c][2] + v[c][3]);
-    for (int c = 0; c < 3; ++c) msd3[c] += (m[c][0] + m[c][1]) + (m[c][2] + m[c][3]);
-}
-
-ExactCorrelator::ExactCorrelator(int particles, int max_lag, int blocks)
-    : particles_(particles), max_lag_(max_lag), history_(max_lag > 0 ? max_lag : 0, SampleColumns(particles)) {
-    if (max_lag < 1) throw std::invalid_argument("ExactCorrelator: max_lag must be at least 1");
-    for (int m = 0; m < max_lag; ++m) sums_.lag_steps.push_back(m);
-    sums_.resize(blocks);
-}
-
-void ExactCorrelator::add(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement, int block) {
-    const int slot = static_cast<int>(samples_ % max_lag_);
-    history_[slot].assign(velocity, displacement);
-    const std::int64_t lags = std::min<std::int64_t>(samples_ + 1, max_lag_);
-    for (std::int64_t m = 0; m < lags; ++m) {
-        const int older = static_cast<int>((samples_ - m) % max_lag_);
-        const std::size_t at = static_cast<std::size_t>(block) * max_lag_ + m;
-        accumulate_pair(history_[slot], history_[older], &sums_.vacf[9 * at], &sums_.msd[3 * at]);
-        ++sums_.origins[at];
-    }
-    ++samples_;
-}
-
-template <typename Archive, typename Self>
-void ExactCorrelator::transfer(Archive& archive, Self& s) {
-    archive.io(s.samples_);
-    for (auto& sample : s.history_) io_columns(archive, sample);
-    CorrelationSums::transfer(archive, s.sums_);
-}
-
-void ExactCorrelator::save(StateWriter& out) const { transfer(out, *this); }
-void ExactCorrelator::restore(StateReader& in) { transfer(in, *this); }
-
-MultipleTauCorrelator::MultipleTauCorrelator(int particles, int levels, int points, int averaging, int blocks)
-    : particles_(particles), levels_(levels), points_(points), averaging_(averaging),
-      pushed_(levels > 0 ? levels : 0, 0), rings_(pushed_.size()), block_sum_(pushed_.size()),
-      summed_(pushed_.size(), 0), incoming_(particles) {
-    if (levels < 1 || averaging < 2 || points < 2 * averaging || points % averaging != 0)
-        throw std::invalid_argument("MultipleTauCorrelator: need levels >= 1, averaging >= 2 and points a multiple "
-                                    "of averaging, at least twice it");
-    // Level 0 covers lags 0 .. points − 1; level l > 0 the lags j m^l for j = points/m .. points − 1
-    // (the smaller ones are resolved more finely below).
+Correlator::Correlator(int particles, const CorrelatorShape& shape, int blocks)
+    : particles_(particles), stride_((static_cast<std::size_t>(std::max(particles, 1)) + lanes - 1) / lanes * lanes),
+      shape_(shape) {
+    const int p = shape.points, m = shape.averaging;
+    if (particles < 1 || shape.levels < 1 || p < 2 || shape.batch < 1 || blocks < 1 || !(shape.interval > 0.0))
+        throw std::invalid_argument("Correlator: need particles, levels, batch and blocks >= 1, points >= 2 and a "
+                                    "positive interval");
+    if (shape.levels > 1 && (m < 2 || p < 2 * m || p % m != 0))
+        throw std::invalid_argument("Correlator: need averaging >= 2 and points a multiple of averaging, at least "
+                                    "twice it");
+    const int top = shape.levels - 1;
     std::int64_t scale = 1;
-    for (int level = 0; level < levels; ++level) {
-        first_lag_index_.push_back(static_cast<int>(sums_.lag_steps.size()));
-        for (int j = level == 0 ? 0 : points / averaging; j < points; ++j) sums_.lag_steps.push_back(j * scale);
-        scale *= averaging;
+    for (int l = 0; l < shape.levels; ++l) {
+        Level level;
+        level.scale = scale;
+        level.first_lag = static_cast<int>(sums_.lag_steps.size());
+        for (int j = l == 0 ? 0 : p / m; j < p; ++j) sums_.lag_steps.push_back(j * scale);
+        // The values it may still need: the multiples of m^l from p m^l before the batch's first
+        // sample to its last, less those that belong to the levels above (every m-th).
+        const std::int64_t multiples = p + 1 + (shape.batch - 1) / scale;
+        level.slots = static_cast<int>(l == top ? multiples : multiples - multiples / m);
+        levels_.push_back(std::move(level));
+        if (l < top && scale > (std::int64_t{1} << 50) / m)
+            throw std::invalid_argument("Correlator: the longest lag overflows (fewer levels)");
+        scale *= m;
     }
+    velocity_slots_ = p - 1 + shape.batch;
+    velocity_.assign(static_cast<std::size_t>(velocity_slots_) * 3 * stride_, 0.0f);
+    origin_.assign(3 * stride_, 0.0f);
     sums_.resize(blocks);
 }
 
-void MultipleTauCorrelator::add(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement, int block) {
-    incoming_.assign(velocity, displacement);
-    push(0, incoming_, block);
+Correlator Correlator::exact(int particles, int lags, int blocks, double interval) {
+    CorrelatorShape shape;
+    shape.levels = 1;
+    shape.points = lags;
+    shape.interval = interval;
+    return Correlator(particles, shape, blocks);
 }
 
-void MultipleTauCorrelator::make_level(int level) {
-    rings_[level].assign(points_, SampleColumns(particles_));
-    if (level + 1 < levels_) block_sum_[level] = SampleColumns(particles_);  // the top level feeds none
+int Correlator::level_of(std::int64_t sample) const {
+    const int top = shape_.levels - 1;
+    int level = 0;
+    while (level < top && sample % (levels_[level].scale * shape_.averaging) == 0) ++level;
+    return level;
 }
 
-void MultipleTauCorrelator::push(int level, const SampleColumns& sample, int block) {
-    auto& ring = rings_[level];
-    if (ring.empty()) make_level(level);  // the first value of this level
-    const std::int64_t count = pushed_[level];
-    const int slot = static_cast<int>(count % points_);
-    ring[slot].values = sample.values;
-    const int first_j = level == 0 ? 0 : points_ / averaging_;
-    const std::int64_t last_j = std::min<std::int64_t>(count, points_ - 1);
-    for (std::int64_t j = first_j; j <= last_j; ++j) {
-        const int older = static_cast<int>((count - j) % points_);
-        const std::size_t lag = static_cast<std::size_t>(first_lag_index_[level] + (j - first_j));
-        const std::size_t at = static_cast<std::size_t>(block) * sums_.lags() + lag;
-        accumulate_pair(ring[slot], ring[older], &sums_.vacf[9 * at], &sums_.msd[3 * at]);
-        ++sums_.origins[at];
+// Where a sample's D lives: its level's values (the origin's for the first sample) and the offset
+// of its slot. A level's values are numbered in time order: below the top, q = s / m^l skips the
+// multiples of m, which live above.
+std::pair<int, std::size_t> Correlator::place_of(std::int64_t sample) const {
+    if (sample == 0) return {-1, 0};
+    const int l = level_of(sample);
+    const Level& level = levels_[l];
+    const std::int64_t q = sample / level.scale;
+    const std::int64_t index = l + 1 == shape_.levels ? q : q - q / shape_.averaging;
+    return {l, static_cast<std::size_t>(index % level.slots) * 3 * stride_};
+}
+
+float* Correlator::displacement_slot(std::int64_t sample) {
+    const auto [l, offset] = place_of(sample);
+    if (l < 0) return origin_.data();
+    Level& level = levels_[l];
+    if (level.values.empty()) level.values.assign(static_cast<std::size_t>(level.slots) * 3 * stride_, 0.0f);
+    return level.values.data() + offset;
+}
+
+const float* Correlator::displacement(std::int64_t sample) const {
+    const auto [l, offset] = place_of(sample);
+    return l < 0 ? origin_.data() : levels_[l].values.data() + offset;
+}
+
+const float* Correlator::velocity(std::int64_t sample) const {
+    return velocity_.data() + static_cast<std::size_t>(sample % velocity_slots_) * 3 * stride_;
+}
+
+void Correlator::set_reference(std::vector<Vec3> displacement) {
+    if (samples_ != 0 || displacement.size() != static_cast<std::size_t>(particles_))
+        throw std::logic_error("Correlator: the reference is the first sample's D, one per particle");
+    reference_ = std::move(displacement);
+}
+
+SampleSlot Correlator::slot() {
+    if (reference_.empty()) throw std::logic_error("Correlator: set the reference before the first sample");
+    float* v = velocity_.data() + static_cast<std::size_t>(samples_ % velocity_slots_) * 3 * stride_;
+    float* d = displacement_slot(samples_);
+    return {{v, v + stride_, v + 2 * stride_}, {d, d + stride_, d + 2 * stride_}};
+}
+
+void Correlator::commit(int block) {
+    if (block < 0 || block >= sums_.blocks) throw std::logic_error("Correlator: block out of range");
+    if (samples_ > summed_ && block != batch_block_) sum_batch();  // a batch lies in one block
+    batch_block_ = block;
+    ++samples_;
+    if (samples_ - summed_ >= shape_.batch) sum_batch();
+}
+
+void Correlator::add(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement, int block) {
+    if (needs_reference()) set_reference(displacement);
+    const SampleSlot s = slot();
+    for (int i = 0; i < particles_; ++i)
+        for (int a = 0; a < 3; ++a) {
+            s.velocity[a][i] = static_cast<float>(velocity[i][a]);
+            s.displacement[a][i] = static_cast<float>(displacement[i][a] - reference_[i][a]);
+        }
+    commit(block);
+}
+
+// Every pair whose newer sample is in the batch, lag by lag: level 0 pairs (s, s − j) for j < points;
+// level l > 0, at each sample s of the batch on its grid (n = s / m^l), the lags j m^l for
+// j = points/m .. points − 1 whose older window starts at or after the first sample (n ≥ j + 1).
+void Correlator::sum_batch() {
+    const std::int64_t first = summed_, end = samples_;
+    summed_ = samples_;
+    if (first == end) return;
+    const int p = shape_.points, m = shape_.averaging;
+    terms_.clear();
+    lags_.clear();
+    // The level-0 columns of every sample the batch reaches back to, looked up once.
+    const std::int64_t oldest = std::max<std::int64_t>(0, first - (p - 1));
+    columns_.clear();
+    for (std::int64_t s = oldest; s < end; ++s) columns_.push_back({velocity(s), displacement(s)});
+    for (int j = 0; j < p; ++j) {
+        const std::int64_t from = std::max<std::int64_t>(first, j);
+        if (from < end)
+            lags_.push_back({j, false, 1.0, static_cast<std::size_t>(from - oldest), static_cast<std::size_t>(end - from)});
     }
-    ++pushed_[level];
-    if (level + 1 == levels_) return;
-    // Average `averaging` consecutive values of this level into one value of the next.
-    auto& sum = block_sum_[level].values;
-    for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += sample.values[k];
-    if (++summed_[level] < averaging_) return;
-    const double scale = 1.0 / averaging_;
-    for (double& x : sum) x *= scale;
-    summed_[level] = 0;
-    push(level + 1, block_sum_[level], block);  // the levels above read it, never change it
-    std::fill(sum.begin(), sum.end(), 0.0);
+    for (int l = 1; l < shape_.levels; ++l) {
+        const std::int64_t w = levels_[l].scale;
+        const std::int64_t on_grid = (first + w - 1) / w * w;  // the batch's first sample on this level's grid
+        if (on_grid >= end) break;                            // and none on the coarser grids either
+        // The D columns of the grid's samples the batch reaches back to, looked up once.
+        const std::int64_t grid_oldest = std::max<std::int64_t>(0, on_grid - p * w);
+        grid_.clear();
+        for (std::int64_t s = grid_oldest; s < end; s += w) grid_.push_back(displacement(s));
+        auto d = [&](std::int64_t s) { return grid_[static_cast<std::size_t>((s - grid_oldest) / w)]; };
+        const double window = static_cast<double>(w) * shape_.interval;
+        for (int j = p / m; j < p; ++j) {
+            const std::size_t begin = terms_.size();
+            for (std::int64_t s = std::max(on_grid, (j + 1) * w); s < end; s += w)
+                terms_.push_back({d(s), d(s - w), d(s - j * w), d(s - (j + 1) * w)});
+            if (terms_.size() > begin)
+                lags_.push_back({levels_[l].first_lag + j - p / m, true, 1.0 / (window * window), begin,
+                                 terms_.size() - begin});
+        }
+    }
+    const std::size_t lag_count = sums_.lags();
+    const std::size_t block_start = static_cast<std::size_t>(batch_block_) * lag_count;
+    for (const LagTerms& lag : lags_) sums_.origins[block_start + lag.index] += static_cast<std::int64_t>(lag.count);
+    // Tile by tile, so that the tile's columns stay in cache across the lags; each tile's sums
+    // are added in tile order.
+    for (std::size_t begin = 0; begin < stride_; begin += tile) {
+        const std::size_t stop = std::min(stride_, begin + tile);
+        for (const LagTerms& lag : lags_) {
+            double sum[12] = {};
+            if (lag.windowed)
+                sum_windowed(&terms_[lag.first], lag.count, stride_, begin, stop, sum);
+            else
+                sum_sampled(&columns_[lag.first], lag.count, static_cast<std::size_t>(lag.index), stride_, begin, stop,
+                            sum);
+            const std::size_t at_lag = block_start + lag.index;
+            for (int c = 0; c < 9; ++c) sums_.vacf[9 * at_lag + c] += sum[c] * lag.scale;
+            for (int c = 0; c < 3; ++c) sums_.msd[3 * at_lag + c] += sum[9 + c];
+        }
+    }
+}
+
+const CorrelationSums& Correlator::finish() {
+    sum_batch();
+    return sums_;
+}
+
+std::size_t Correlator::stored_bytes() const {
+    std::size_t floats = velocity_.size() + origin_.size();
+    for (const Level& level : levels_) floats += level.values.size();
+    return floats * sizeof(float) + reference_.size() * sizeof(Vec3);
 }
 
 template <typename Archive, typename Self>
-void MultipleTauCorrelator::transfer(Archive& archive, Self& s) {
-    archive.io(s.pushed_);
-    // Levels reached (pushed_ > 0) have their ring and block sum; the others stay empty.
-    for (std::size_t level = 0; level < s.rings_.size(); ++level) {
-        if constexpr (!std::is_const_v<Self>)  // restoring: make the rings the saved run had reached
-            if (s.pushed_[level] > 0 && s.rings_[level].empty()) s.make_level(static_cast<int>(level));
-        for (auto& sample : s.rings_[level]) io_columns(archive, sample);
-        if (!s.rings_[level].empty() && static_cast<int>(level) + 1 < s.levels_) io_columns(archive, s.block_sum_[level]);
-    }
+void Correlator::transfer(Archive& archive, Self& s) {
+    archive.io(s.samples_);
     archive.io(s.summed_);
+    archive.io(s.batch_block_);
+    archive.io(s.reference_);
+    archive.io(s.velocity_);
+    for (auto& level : s.levels_) archive.io(level.values);  // a level not yet reached is empty
     CorrelationSums::transfer(archive, s.sums_);
 }
 
-void MultipleTauCorrelator::save(StateWriter& out) const { transfer(out, *this); }
-void MultipleTauCorrelator::restore(StateReader& in) { transfer(in, *this); }
+void Correlator::save(StateWriter& out) const { transfer(out, *this); }
 
-std::size_t MultipleTauCorrelator::stored_values() const {
-    std::size_t n = 0;
-    for (std::size_t level = 0; level < rings_.size(); ++level) {
-        for (const auto& sample : rings_[level]) n += sample.values.size();
-        n += block_sum_[level].values.size();
-    }
-    return n;
+void Correlator::restore(StateReader& in) {
+    const std::size_t velocity_size = velocity_.size();
+    const CorrelationSums shape = sums_;
+    transfer(in, *this);
+    bool fits = velocity_.size() == velocity_size && sums_.lag_steps == shape.lag_steps && sums_.blocks == shape.blocks &&
+                sums_.vacf.size() == shape.vacf.size() && sums_.msd.size() == shape.msd.size() &&
+                sums_.origins.size() == shape.origins.size() && samples_ >= summed_ && samples_ - summed_ < shape_.batch &&
+                batch_block_ >= 0 && batch_block_ < shape.blocks &&
+                (reference_.empty() ? samples_ == 0 : reference_.size() == static_cast<std::size_t>(particles_));
+    for (const Level& level : levels_)
+        fits = fits && (level.values.empty() || level.values.size() == static_cast<std::size_t>(level.slots) * 3 * stride_);
+    if (!fits) throw CheckpointError("checkpoint: the correlator does not match the config's");
 }
 
 }  // namespace edmd

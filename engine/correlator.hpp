@@ -1,18 +1,48 @@
-// On-the-fly time correlations of per-particle signals sampled at a fixed interval:
+// On-the-fly time correlations of per-particle signals sampled at a fixed interval δ:
 //   vacf: Σ_particles Σ_origins Δu_a(t0 + τ) Δu_b(t0), all nine (a, b);
 //   msd:  Σ_particles Σ_origins (D_a(t0 + τ) − D_a(t0))², a = x, y, z (D: affine-free displacement).
 // Sums and origin counts are kept per production block and never normalised, so the analysis can
-// form ψ_ij and error bars. Two correlators share this output:
-// - ExactCorrelator: every origin, every lag 0 .. max_lag − 1 samples (memory ∝ max_lag; for checks);
-// - MultipleTauCorrelator: log-spaced lags at fixed memory per particle (Ramírez, Sukumaran,
-//   Vorselaars & Likhtman, J. Chem. Phys. 133, 154103 (2010)): level l holds `points` values, each
-//   the mean of `averaging`^l samples, and correlates lags j · averaging^l.
+// form ψ_ij and error bars.
+//
+// One correlator serves both modes of [sample] correlator:
+// - multiple-tau (Ramírez, Sukumaran, Vorselaars & Likhtman, J. Chem. Phys. 133, 154103 (2010)):
+//   level 0 correlates lags 0 .. points − 1 samples, level l > 0 the lags j m^l for
+//   j = points/m .. points − 1 (m = averaging), origins every m^l samples;
+// - exact: one level, every lag 0 .. points − 1, every origin.
+//
+// What level l > 0 correlates, and why it is exact for the MSD:
+// - the MSD pairs D at two sample times j m^l apart: positions decimated (taken every m^l-th
+//   sample), never averaged. Averaging positions before differencing them, as a multiple-tau of
+//   D itself would, biases the long-lag MSD: for pure diffusion its local slope saw-tooths between
+//   0.86 and 1.04 across each level.
+// - ψ keeps the multiple-tau smoothing: Δu averaged over windows of m^l δ. That average is
+//   (D(t + m^l δ) − D(t)) / (m^l δ), because dD/dt = Δu along a trajectory, so the upper levels
+//   store D alone and the window averages are exact time averages (the old mean of m^l samples
+//   was their Riemann sum). Level 0 stores Δu as sampled.
+//
+// Memory: a sample of D at time s δ belongs to the highest level whose grid holds it (s a
+// multiple of m^l and not of m^(l+1)), and each level keeps only the values its lags and those of
+// the levels below still need, so the levels share their values: about (points + 1)(1 − 1/m)
+// values of D per level, points − 1 + batch values of Δu at level 0, all in single precision.
+// At the paper's 16 points, m = 2 and batch 16: 372 B of Δu per sphere, 192, 144, 120 B for
+// levels 0-2, then 108 B per level (2.05 kB at 14 levels; see stored_bytes()). A level's ring is
+// made when its first value arrives.
+//
+// Speed: samples are summed in batches of `batch` (and at every change of block), sphere tile by
+// sphere tile, so that the rings of a tile stay in cache while every lag of every sample of the
+// batch is summed; the products are summed in single precision in 16 fixed lanes over a tile and a
+// batch (at most 16 × 16 terms a lane), then added into the double sums. The lanes are written out,
+// so every vector width gives the same bits; the cadence is fixed by the sample count and the
+// blocks, so a resumed run gives the bits of an uninterrupted one.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "checkpoint.hpp"
+#include "huge_pages.hpp"
 #include "vec3.hpp"
 
 namespace edmd {
@@ -25,8 +55,6 @@ struct CorrelationSums {
     std::vector<std::int64_t> origins;    // [block][lag]     number of (origin, lag) pairs summed
 
     void resize(int block_count);
-    void save(StateWriter& out) const;
-    void restore(StateReader& in);
     template <typename Archive, typename Self>
     static void transfer(Archive& archive, Self& self) {
         archive.io(self.lag_steps);
@@ -38,70 +66,88 @@ struct CorrelationSums {
     std::size_t lags() const { return lag_steps.size(); }
 };
 
-// One sample of every particle in columns: Δu_x, Δu_y, Δu_z, D_x, D_y, D_z, each `stride` long (N
-// rounded up to whole lanes, the padding zero), so the sums over particles run down contiguous
-// memory in fixed lanes.
-struct SampleColumns {
-    static constexpr int components = 6;
-    int particles = 0;
-    std::size_t stride = 0;
-    std::vector<double> values;  // [component][stride]
-
-    SampleColumns() = default;
-    explicit SampleColumns(int particle_count);
-    void assign(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement);
-    double* column(int c) { return values.data() + c * stride; }
-    const double* column(int c) const { return values.data() + c * stride; }
+// Where one sample goes: three columns of Δu and three of D − D(first sample), one float per
+// particle in id order.
+struct SampleSlot {
+    float* velocity[3];
+    float* displacement[3];
 };
 
-class ExactCorrelator {
+// Where a sample's three columns start (each `stride` floats): at level 0 its Δu and its D; above,
+// a term's four samples of D.
+using Columns = std::array<const float*, 2>;
+using Term = std::array<const float*, 4>;
+
+struct CorrelatorShape {
+    int levels = 20, points = 16, averaging = 2;
+    int batch = 16;           // samples summed together (a power of two is not required)
+    double interval = 0.005;  // δ, the time between samples: the window averages divide by it
+};
+
+class Correlator {
 public:
-    ExactCorrelator(int particles, int max_lag, int blocks);
-    // One sample of every particle's Δu and D, in id order, counted in production block `block`.
+    Correlator(int particles, const CorrelatorShape& shape, int blocks);
+    // Every lag 0 .. lags − 1 at every origin: one level of `lags` points.
+    static Correlator exact(int particles, int lags, int blocks, double interval);
+
+    // The next sample, written in two steps so that the sampler writes straight into the rings:
+    // the first sample's D is the reference (set_reference, once, before its slot is asked for);
+    // then slot() gives the columns and commit(block) counts them in production block `block`.
+    bool needs_reference() const { return reference_.empty(); }
+    void set_reference(std::vector<Vec3> displacement);
+    const std::vector<Vec3>& reference() const { return reference_; }
+    SampleSlot slot();
+    void commit(int block);
+    // The same for a caller holding doubles (tests): D is taken less its first sample's.
     void add(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement, int block);
-    const CorrelationSums& sums() const { return sums_; }
+
+    // Sums the samples still in the batch and returns the sums (call once the run has ended).
+    const CorrelationSums& finish();
+    std::int64_t samples() const { return samples_; }
+    // The bytes the rings, the reference and the scratch hold now (the sums are apart).
+    std::size_t stored_bytes() const;
     void save(StateWriter& out) const;
     void restore(StateReader& in);
 
 private:
+    struct Level {
+        int slots = 0;                 // values of D this level keeps (a ring)
+        std::int64_t scale = 1;        // m^l: samples between its values
+        int first_lag = 0;             // index into lag_steps of its first lag
+        LargeArray<float> values;      // [slot][axis][stride], empty until the level is reached
+    };
     template <typename Archive, typename Self>
     static void transfer(Archive& archive, Self& self);
-    int particles_, max_lag_;
-    std::int64_t samples_ = 0;
-    std::vector<SampleColumns> history_;  // ring of max_lag samples
+    int level_of(std::int64_t sample) const;
+    std::pair<int, std::size_t> place_of(std::int64_t sample) const;
+    const float* displacement(std::int64_t sample) const;  // the D columns of a stored sample
+    float* displacement_slot(std::int64_t sample);
+    const float* velocity(std::int64_t sample) const;
+    void sum_batch();
+
+    int particles_;
+    std::size_t stride_;  // particles rounded up to whole lanes; the padding stays zero
+    CorrelatorShape shape_;
+    std::vector<Level> levels_;
+    int velocity_slots_;
+    LargeArray<float> velocity_;  // Δu ring of level 0: [slot][axis][stride]
+    LargeArray<float> origin_;    // D of the first sample: zero by construction
+    std::vector<Vec3> reference_;
+    std::int64_t samples_ = 0;    // committed
+    std::int64_t summed_ = 0;     // samples whose pairs are in the sums (the rest wait in the batch)
+    int batch_block_ = 0;
     CorrelationSums sums_;
+    // Scratch of sum_batch: the terms of every lag the batch adds to, in one list.
+    struct LagTerms {
+        int index;          // into lag_steps
+        bool windowed;      // level > 0
+        double scale;       // multiplies the vacf sums: 1/(W δ)² for the window displacements
+        std::size_t first, count;  // level 0: into columns_ (the batch's first sample); above, into terms_
+    };
+    std::vector<Columns> columns_;  // level 0: the samples the batch reaches, from the oldest
+    std::vector<Term> terms_;
+    std::vector<const float*> grid_;  // one level's D columns, on its grid
+    std::vector<LagTerms> lags_;
 };
-
-class MultipleTauCorrelator {
-public:
-    MultipleTauCorrelator(int particles, int levels, int points, int averaging, int blocks);
-    void add(const std::vector<Vec3>& velocity, const std::vector<Vec3>& displacement, int block);
-    const CorrelationSums& sums() const { return sums_; }
-    // Values held now. A level's ring is made when its first value arrives (a run of T samples
-    // reaches about log_m(T / points) levels), so this grows to its bound and then stays.
-    std::size_t stored_values() const;
-    void save(StateWriter& out) const;
-    void restore(StateReader& in);
-
-private:
-    template <typename Archive, typename Self>
-    static void transfer(Archive& archive, Self& self);
-    void make_level(int level);
-    void push(int level, const SampleColumns& sample, int block);
-
-    int particles_, levels_, points_, averaging_;
-    std::vector<std::int64_t> pushed_;                 // values pushed per level
-    std::vector<std::vector<SampleColumns>> rings_;    // [level][slot], empty until the level is reached
-    std::vector<SampleColumns> block_sum_;             // block averages in progress, per level
-    std::vector<int> summed_;
-    std::vector<int> first_lag_index_;  // index into lag_steps of (level, j = first j of the level)
-    SampleColumns incoming_;            // the sample being added, in columns
-    CorrelationSums sums_;
-};
-
-// The accumulation both share: one (newer, older) pair of samples into the sums of one lag, summed
-// over particles in four fixed lanes (particle i into lane i mod 4, the lanes added pairwise at
-// the end), so the result does not depend on the vector width the processor offers.
-void accumulate_pair(const SampleColumns& newer, const SampleColumns& older, double* vacf9, double* msd3);
 
 }  // namespace edmd

@@ -62,14 +62,14 @@ void print_summary(const std::string& output_path, const edmd::RunConfig& config
     getrusage(RUSAGE_SELF, &usage);
     std::fprintf(stderr,
                  "edsim: %s: N=%lld phi=%.4g e=%.4g shear=%.4g: %lld collisions in %.2f s (%.3g /s; production %.3g /s; "
-                 "start %.2f s), T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB\n",
+                 "start %.2f s), T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB (correlator %.0f B per sphere)\n",
                  output_path.c_str(), static_cast<long long>(config.particles), config.packing_fraction,
                  config.restitution, config.shear_rate, static_cast<long long>(run.counters.collisions),
                  run.wall_seconds, static_cast<double>(run.counters.collisions) / run.wall_seconds,
                  run.production_wall_seconds > 0 ? static_cast<double>(run.production_collisions) / run.production_wall_seconds : 0.0,
                  run.start_wall_seconds,
                  averages.temperature, static_cast<long long>(run.counters.overlaps), run.counters.max_overlap,
-                 usage.ru_maxrss);
+                 usage.ru_maxrss, static_cast<double>(run.correlator_bytes) / static_cast<double>(config.particles));
 }
 
 struct RunRequest {

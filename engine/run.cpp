@@ -87,12 +87,18 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     run.start_wall_seconds = seconds() - seconds_before;
     Simulation sim(make_dynamics(config), std::move(start.positions), std::move(start.velocities));
     const int n = sim.size();
-    std::optional<ExactCorrelator> exact;
-    std::optional<MultipleTauCorrelator> multitau;
-    if (config.correlator == "exact") exact.emplace(n, static_cast<int>(config.exact_lags), static_cast<int>(config.blocks));
-    if (config.correlator == "multitau")
-        multitau.emplace(n, static_cast<int>(config.multitau_levels), static_cast<int>(config.multitau_points),
-                         static_cast<int>(config.multitau_averaging), static_cast<int>(config.blocks));
+    std::optional<Correlator> correlator;
+    if (config.correlator == "exact")
+        correlator.emplace(Correlator::exact(n, static_cast<int>(config.exact_lags), static_cast<int>(config.blocks),
+                                             config.interval));
+    if (config.correlator == "multitau") {
+        CorrelatorShape shape;
+        shape.levels = static_cast<int>(config.multitau_levels);
+        shape.points = static_cast<int>(config.multitau_points);
+        shape.averaging = static_cast<int>(config.multitau_averaging);
+        shape.interval = config.interval;
+        correlator.emplace(n, shape, static_cast<int>(config.blocks));
+    }
     bool averaging = false;
     double production_started = 0.0;  // seconds() when production began
     std::array<std::int64_t, 3> observed{};  // observations made of each kind (samples, thermo, frames)
@@ -123,8 +129,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         out.put(seconds());
         transfer_run(out);
         sim.save(out);
-        if (exact) exact->save(out);
-        if (multitau) multitau->save(out);
+        if (correlator) correlator->save(out);
         write_checkpoint(checkpoints.path, config_sha256, engine_version(), out.bytes());
     };
     if (checkpoints.resume) {
@@ -134,8 +139,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
             in.get(seconds_before);
             transfer_run(in);
             sim.restore(in);
-            if (exact) exact->restore(in);
-            if (multitau) multitau->restore(in);
+            if (correlator) correlator->restore(in);
         } catch (const CheckpointError& e) {
             throw CheckpointError(checkpoints.path + ": " + e.what());
         }
@@ -197,17 +201,19 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         return (static_cast<std::int64_t>(b + 1) * run.production_collisions + config.blocks - 1) / config.blocks;
     };
     std::int64_t next_block_end = block_end(run.solid_fraction_blocks.size());  // (beyond production once all are done)
-    // The sample buffers exist only when a correlator reads them.
-    std::vector<Vec3> velocity(exact || multitau ? n : 0), displacement(velocity.size());
+    // A sample goes straight into the correlator's rings; D is taken less the first sample's (in
+    // double), so the rings' single precision resolves the displacement, not the box.
     auto sample = [&](double t) {
         const std::int64_t done = sim.counters().collisions - first;
         const int block = static_cast<int>(std::min<std::int64_t>(block_of(done), config.blocks - 1));
-        for (int id = 0; id < n; ++id) {
-            velocity[id] = sim.fluctuating_velocity_at(id, t);
-            displacement[id] = sim.affine_free_position_at(id, t);
+        if (correlator->needs_reference()) {
+            std::vector<Vec3> reference(n);
+            for (int id = 0; id < n; ++id) reference[id] = sim.affine_free_position_at(id, t);
+            correlator->set_reference(std::move(reference));
         }
-        if (exact) exact->add(velocity, displacement, block);
-        if (multitau) multitau->add(velocity, displacement, block);
+        const SampleSlot slot = correlator->slot();
+        sim.observe_at(t, correlator->reference().data(), slot.velocity, slot.displacement);
+        correlator->commit(block);
         ++run.samples;
     };
     // The config's checks estimate the stored records at the initial temperature; a run that cools
@@ -234,7 +240,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         double interval;
         std::function<void(double)> observe;
     };
-    const Observation observations[3] = {{exact || multitau, config.interval, sample},
+    const Observation observations[3] = {{correlator.has_value(), config.interval, sample},
                                          {true, config.thermo_interval, record_thermo},
                                          {true, config.snapshot_interval, record_frame}};
     while (sim.counters().collisions < target) {
@@ -255,8 +261,10 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         }
         after_steps();
     }
-    if (exact) run.correlations = exact->sums();
-    if (multitau) run.correlations = multitau->sums();
+    if (correlator) {
+        run.correlations = correlator->finish();
+        run.correlator_bytes = correlator->stored_bytes();
+    }
     run.production = sim.averages();
     run.final = take_snapshot(sim);
     record_solid_fraction(run.solid_fraction, run.final.time, run.final.collisions,

@@ -49,6 +49,7 @@ struct RunResult {
     std::vector<SolidFractionRecord> solid_fraction;
     std::vector<SolidFractionRecord> solid_fraction_blocks;  // the record at each production block's end
     std::int64_t samples = 0;
+    std::size_t correlator_bytes = 0;  // what the correlator's rings held at the end (memory per run)
     Counters counters;
     double neighbour_shell = 0.0;  // the shell of the neighbour lists the run used; 0: cell lists
     std::int64_t equilibration_collisions = 0, production_collisions = 0;

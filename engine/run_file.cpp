@@ -215,6 +215,9 @@ void write_parameters(hid_t file, const RunResult& run) {
                      run.wall_seconds > 0 ? static_cast<double>(c.collisions) / run.wall_seconds : 0.0, "1/s");
     h5::write_scalar(counters, "production_wall_time", run.production_wall_seconds, "s");
     h5::write_scalar(counters, "start_wall_time", run.start_wall_seconds, "s");
+    // What the correlator's rings held at the end, per sphere (deterministic: the shape and the samples).
+    h5::write_scalar(counters, "correlator_bytes_per_sphere",
+                     static_cast<double>(run.correlator_bytes) / static_cast<double>(run.config.particles), "B");
 }
 
 void write_observables(hid_t file, const RunResult& run) {

@@ -959,6 +959,25 @@ Vec3 Simulation::affine_free_position_at(int id, double t) const {
             r.z + images_[i][2] * L};
 }
 
+void Simulation::observe_at(double t, const Vec3* reference, float* const velocity[3],
+                            float* const displacement[3]) const {
+    const double local = t - time_origin_;
+    const double L = boundary_.box_length;
+    for (int i = 0; i < size(); ++i) {
+        const Particle& p = particles_[i];
+        const int id = identity_[i];
+        const Vec3 r = position_of(i, local);
+        const Vec3 d = {affine_free_x_[i] + fluctuating_x_integral(p, p.time, local), r.y + images_[i][1] * L,
+                        r.z + images_[i][2] * L};
+        Vec3 u = p.velocity;
+        u.x -= dynamics_.shear_rate * (r.y - half_box_);
+        for (int a = 0; a < 3; ++a) {
+            velocity[a][id] = static_cast<float>(u[a]);
+            displacement[a][id] = static_cast<float>(d[a] - reference[id][a]);
+        }
+    }
+}
+
 Vec3 Simulation::fluctuating_velocity_at(int id, double t) const {
     Vec3 u = velocity(id);
     u.x -= dynamics_.shear_rate * (position_at(id, t).y - half_box_);

@@ -1,8 +1,17 @@
-// The correlators on synthetic series: the exact one against a brute-force O(T²) correlation of the
-// same samples; the multiple-tau one's lag grid and its fixed memory.
+// The correlator on synthetic series:
+// - both modes against a brute-force oracle that forms every pair the definition names (level 0:
+//   samples j apart; level l > 0: decimated D j m^l apart, and window displacements of D over m^l
+//   samples for ψ), for several batch sizes, averagings and block changes;
+// - an unbiased MSD at every lag: a walk whose every MSD estimate is exactly 2Dt gives a local
+//   slope of 1 at every lag, in both modes (the old multiple-tau of averaged positions does not);
+// - the lag grid, the memory, and a checkpoint mid-batch giving the uninterrupted bits.
 #include <gtest/gtest.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
 
 #include "correlator.hpp"
 
@@ -14,113 +23,251 @@ struct Series {
     std::vector<std::vector<Vec3>> velocity, displacement;  // [sample][particle]
 };
 
-// An AR(1) velocity (correlated in time) and its running sum as the displacement.
-Series make_series(int particles, int samples, unsigned seed) {
+// An AR(1) velocity (correlated in time) and its running sum times δ as the displacement: then the
+// window displacement over W samples is δ times the sum of the W velocities, as in a trajectory.
+Series make_series(int particles, int samples, unsigned seed, double interval) {
     gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, seed);
     Series s;
     std::vector<Vec3> v(particles), d(particles);
+    for (int i = 0; i < particles; ++i) d[i] = {gsl_ran_gaussian(rng, 30.0), gsl_ran_gaussian(rng, 30.0), 0.0};
     for (int t = 0; t < samples; ++t) {
-        for (int i = 0; i < particles; ++i) {
+        for (int i = 0; i < particles; ++i)
             v[i] = {0.9 * v[i].x + gsl_ran_gaussian(rng, 1.0), 0.8 * v[i].y + gsl_ran_gaussian(rng, 1.0),
                     0.7 * v[i].z + gsl_ran_gaussian(rng, 1.0) + 0.1 * v[i].x};
-            d[i] += v[i];
-        }
         s.velocity.push_back(v);
         s.displacement.push_back(d);
+        for (int i = 0; i < particles; ++i) d[i] += interval * v[i];
     }
     gsl_rng_free(rng);
     return s;
 }
 
-}  // namespace
-
-TEST(ExactCorrelator, EqualsBruteForceCorrelationOfTheSameSamples) {
-    const int particles = 7, samples = 400, max_lag = 60, blocks = 3;
-    const Series s = make_series(particles, samples, 5);
-    edmd::ExactCorrelator correlator(particles, max_lag, blocks);
-    std::vector<int> block_of(samples);
-    for (int t = 0; t < samples; ++t) {
-        block_of[t] = t * blocks / samples;
-        correlator.add(s.velocity[t], s.displacement[t], block_of[t]);
-    }
-    const auto& sums = correlator.sums();
-    ASSERT_EQ(sums.lags(), static_cast<std::size_t>(max_lag));
-    // Brute force: every pair of samples (t, t − m), assigned to the block of the later one.
-    for (int b = 0; b < blocks; ++b) {
-        for (int m = 0; m < max_lag; ++m) {
-            double vacf[9] = {}, msd[3] = {};
-            std::int64_t origins = 0;
-            for (int t = m; t < samples; ++t) {
-                if (block_of[t] != b) continue;
-                ++origins;
-                for (int i = 0; i < particles; ++i) {
-                    const Vec3 a = s.velocity[t][i], c = s.velocity[t - m][i];
-                    for (int p = 0; p < 3; ++p)
-                        for (int q = 0; q < 3; ++q) vacf[3 * p + q] += a[p] * c[q];
-                    const Vec3 d = s.displacement[t][i] - s.displacement[t - m][i];
-                    for (int p = 0; p < 3; ++p) msd[p] += d[p] * d[p];
+// The oracle: every pair the correlator's definition names, from the samples as it stores them
+// (single precision; D less the first sample's), summed in double.
+edmd::CorrelationSums brute_force(const Series& s, const edmd::CorrelatorShape& shape, int blocks,
+                                  const std::vector<int>& block_of) {
+    const std::size_t samples = s.velocity.size(), particles = s.velocity[0].size();
+    auto u = [&](std::size_t t, std::size_t i, int a) { return double(float(s.velocity[t][i][a])); };
+    auto d = [&](std::size_t t, std::size_t i, int a) {
+        return double(float(s.displacement[t][i][a] - s.displacement[0][i][a]));
+    };
+    edmd::CorrelationSums sums;
+    const int p = shape.points, m = shape.averaging;
+    struct Lag {
+        int level;
+        std::int64_t j, w;
+    };
+    std::vector<Lag> lags;
+    std::int64_t w = 1;
+    for (int l = 0; l < shape.levels; ++l, w *= m)
+        for (int j = l == 0 ? 0 : p / m; j < p; ++j) {
+            lags.push_back({l, j, w});
+            sums.lag_steps.push_back(j * w);
+        }
+    sums.resize(blocks);
+    for (std::size_t k = 0; k < lags.size(); ++k) {
+        const auto [level, j, width] = lags[k];
+        for (std::size_t t = 0; t < samples; ++t) {
+            const std::int64_t now = static_cast<std::int64_t>(t);
+            if (now % width != 0 || now - (level == 0 ? j : (j + 1) * width) < 0) continue;
+            const std::size_t at = static_cast<std::size_t>(block_of[t]) * lags.size() + k;
+            ++sums.origins[at];
+            const std::size_t o = static_cast<std::size_t>(now - j * width);
+            const double scale = 1.0 / std::pow(width * shape.interval, 2);
+            for (std::size_t i = 0; i < particles; ++i)
+                for (int a = 0; a < 3; ++a) {
+                    for (int b = 0; b < 3; ++b) {
+                        const double x = level == 0 ? u(t, i, a) : (d(t, i, a) - d(t - width, i, a));
+                        const double y = level == 0 ? u(o, i, b) : (d(o, i, b) - d(o - width, i, b));
+                        sums.vacf[9 * at + 3 * a + b] += level == 0 ? x * y : x * y * scale;
+                    }
+                    const double dd = d(t, i, a) - d(o, i, a);
+                    sums.msd[3 * at + a] += dd * dd;
                 }
-            }
-            const std::size_t at = static_cast<std::size_t>(b) * max_lag + m;
-            ASSERT_EQ(sums.origins[at], origins) << "block " << b << " lag " << m;
+        }
+    }
+    return sums;
+}
+
+// The single-precision partial sums run over at most 16 × 16 terms a lane, so each sum is off by
+// at most 256 · 2^-24 ≈ 1.5e-5 of the sum of its terms' magnitudes. For the vacf that is bounded
+// (Cauchy–Schwarz; a window average's square is at most the average square) by the origins times
+// sqrt(z_a z_b), z the lag-0 value per origin; for the MSD the terms are positive.
+void expect_same_sums(const edmd::CorrelationSums& fast, const edmd::CorrelationSums& oracle, const char* what) {
+    ASSERT_EQ(fast.lag_steps, oracle.lag_steps) << what;
+    ASSERT_EQ(fast.origins, oracle.origins) << what;
+    const std::size_t lags = oracle.lags();
+    for (int b = 0; b < oracle.blocks; ++b) {
+        const std::size_t zero = static_cast<std::size_t>(b) * lags;
+        double z[3];
+        for (int a = 0; a < 3; ++a) z[a] = oracle.vacf[9 * zero + 4 * a] / static_cast<double>(oracle.origins[zero]);
+        for (std::size_t k = 0; k < lags; ++k) {
+            const std::size_t at = zero + k;
+            const double origins = static_cast<double>(oracle.origins[at]);
             for (int c = 0; c < 9; ++c)
-                ASSERT_NEAR(sums.vacf[9 * at + c], vacf[c], 1e-12 * std::max(1.0, std::fabs(vacf[c])));
-            for (int c = 0; c < 3; ++c) ASSERT_NEAR(sums.msd[3 * at + c], msd[c], 1e-12 * std::max(1.0, msd[c]));
+                ASSERT_NEAR(fast.vacf[9 * at + c], oracle.vacf[9 * at + c], 2e-5 * origins * std::sqrt(z[c / 3] * z[c % 3]))
+                    << what << ": block " << b << " lag " << oracle.lag_steps[k] << " vacf " << c;
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(fast.msd[3 * at + c], oracle.msd[3 * at + c], 2e-5 * oracle.msd[3 * at + c])
+                    << what << ": block " << b << " lag " << oracle.lag_steps[k] << " msd " << c;
         }
     }
 }
 
-TEST(MultipleTauCorrelator, LagGridIsLogSpacedAndMemoryIsFixed) {
+}  // namespace
+
+TEST(Correlator, BothModesEqualTheBruteForcePairsOfTheSameSamples) {
+    struct Case {
+        const char* name;
+        int particles, samples, levels, points, averaging, batch, blocks;
+    };
+    const Case cases[] = {{"exact", 7, 300, 1, 40, 2, 16, 3},           {"exact, batch 1", 19, 200, 1, 25, 2, 1, 2},
+                          {"multitau m=2", 21, 1500, 6, 16, 2, 16, 3},  {"multitau m=2, batch 5", 5, 1100, 7, 8, 2, 5, 4},
+                          {"multitau m=4", 9, 1400, 4, 16, 4, 16, 2},   {"multitau m=3, batch 40", 3, 900, 5, 6, 3, 40, 3},
+                          {"multitau, 300 spheres", 300, 700, 5, 16, 2, 16, 2}};
+    for (const Case& c : cases) {
+        const double interval = 0.01;
+        const Series s = make_series(c.particles, c.samples, 5 + c.particles, interval);
+        edmd::CorrelatorShape shape{c.levels, c.points, c.averaging, c.batch, interval};
+        edmd::Correlator correlator(c.particles, shape, c.blocks);
+        std::vector<int> block_of(c.samples);
+        for (int t = 0; t < c.samples; ++t) {
+            block_of[t] = t * c.blocks / c.samples;
+            correlator.add(s.velocity[t], s.displacement[t], block_of[t]);
+        }
+        expect_same_sums(correlator.finish(), brute_force(s, shape, c.blocks, block_of), c.name);
+    }
+}
+
+// A walk whose MSD is exactly 2Dt for every origin: sphere i steps by h_i(s) = ±1 per component,
+// with h the rows of a Sylvester–Hadamard matrix (h_i(s) = (−1)^popcount(i & s)). Distinct samples
+// are orthogonal over the spheres, Σ_i h_i(s) h_i(s') = N δ_ss', so Σ_i (D_i(t + L) − D_i(t))² = N L
+// for every t and L: an estimate that pairs positions exactly has no noise at all, and its local
+// slope d ln MSD / d ln t is 1 to round-off at every lag. Averaged positions (the old upper levels)
+// give Σ_i (Σ_s c_s h_i(s))² = N Σ c_s² with ramp weights c_s: slopes of 0.86 to 1.04 across each
+// level. The velocity h is white: ψ is 1 at lag 0 and 0 exactly at every other lag and level.
+TEST(Correlator, MsdOfAnExactlyDiffusiveWalkHasSlopeOneAtEveryLagInBothModes) {
+    const int spheres = 2048, samples = 2048;
+    std::vector<Vec3> u(spheres), d(spheres);
+    std::vector<std::vector<double>> prefix(spheres, std::vector<double>(samples + 1, 0.0));  // Σ_{r<t} D_x(r)
+    edmd::CorrelatorShape shape{8, 16, 2, 16, 1.0};
+    edmd::Correlator multitau(spheres, shape, 1);
+    edmd::Correlator exact = edmd::Correlator::exact(spheres, 300, 1, 1.0);
+    for (int s = 0; s < samples; ++s) {
+        for (int i = 0; i < spheres; ++i)
+            for (int a = 0; a < 3; ++a)  // each component its own orthogonal design (rows i, samples s ^ a)
+                u[i][a] = (std::popcount(static_cast<unsigned>(i & (s ^ (a << 9)))) % 2) ? -1.0 : 1.0;
+        multitau.add(u, d, 0);
+        exact.add(u, d, 0);
+        for (int i = 0; i < spheres; ++i) {
+            prefix[i][s + 1] = prefix[i][s] + d[i].x;
+            d[i] += u[i];
+        }
+    }
+    // The test's power: the old upper levels (D averaged over W = m^l samples, then differenced) on
+    // the same walk. For Brownian motion E(ΔD²) = L − W/3, so the slope from lag 15 W (window W) to
+    // 16 W (window 2W) is ln(15.33 / 14.67) / ln(16 / 15) ≈ 0.69; the Hadamard walk gives the
+    // discrete version of that exactly.
+    auto averaged_msd = [&](int window, int lag) {  // of D_x, per sphere, over origins every window
+        double sum = 0.0;
+        int origins = 0;
+        for (int t = lag; t + window <= samples; t += window, ++origins)
+            for (int i = 0; i < spheres; ++i) {
+                const std::vector<double>& sums_of_d = prefix[i];
+                const double now = (sums_of_d[t + window] - sums_of_d[t]) / window;
+                const double then = (sums_of_d[t - lag + window] - sums_of_d[t - lag]) / window;
+                sum += (now - then) * (now - then);
+            }
+        return sum / (static_cast<double>(origins) * spheres);
+    };
+    const double old_slope = std::log(averaged_msd(16, 8 * 16) / averaged_msd(8, 15 * 8)) / std::log(16.0 / 15.0);
+    std::printf("averaged positions: slope %.3f from lag 120 (window 8) to 128 (window 16)\n", old_slope);
+    EXPECT_LT(old_slope, 0.8) << "averaged positions must show their bias on this walk";
+    for (const auto* sums : {&multitau.finish(), &exact.finish()}) {
+        const bool is_exact = sums == &exact.finish();
+        int slopes = 0;
+        double previous_lag = 0, previous_msd = 0;
+        for (std::size_t k = 0; k < sums->lags(); ++k) {
+            if (sums->origins[k] == 0) continue;
+            const double lag = static_cast<double>(sums->lag_steps[k]);
+            const double norm = spheres * static_cast<double>(sums->origins[k]);
+            const double zero = (sums->vacf[0] + sums->vacf[4] + sums->vacf[8]) / (spheres * double(sums->origins[0]));
+            const double psi = (sums->vacf[9 * k] + sums->vacf[9 * k + 4] + sums->vacf[9 * k + 8]) / norm / zero;
+            EXPECT_NEAR(psi, lag == 0 ? 1.0 : 0.0, 1e-6) << (is_exact ? "exact" : "multitau") << " lag " << lag;
+            for (int a = 0; a < 3; ++a)
+                EXPECT_NEAR(sums->msd[3 * k + a] / norm, lag, 1e-5 * lag)
+                    << (is_exact ? "exact" : "multitau") << " lag " << lag << " axis " << a;
+            const double msd = (sums->msd[3 * k] + sums->msd[3 * k + 1] + sums->msd[3 * k + 2]) / norm;
+            if (previous_lag > 0) {
+                const double slope = std::log(msd / previous_msd) / std::log(lag / previous_lag);
+                EXPECT_NEAR(slope, 1.0, 0.01) << (is_exact ? "exact" : "multitau") << " lag " << lag;
+                ++slopes;
+            }
+            if (lag > 0) {
+                previous_lag = lag;
+                previous_msd = msd;
+            }
+        }
+        EXPECT_GT(slopes, is_exact ? 250 : 60);  // multitau: lags to 15 · 2^6 = 960 of 2048 samples
+    }
+}
+
+TEST(Correlator, LagGridIsLogSpacedAndMemoryStopsGrowingOnceTheLevelsAreReached) {
     const int particles = 4;
-    edmd::MultipleTauCorrelator correlator(particles, 6, 16, 2, 2);
-    const auto& lags = correlator.sums().lag_steps;
+    edmd::CorrelatorShape shape{6, 16, 2, 16, 0.01};
+    edmd::Correlator correlator(particles, shape, 2);
     // Level 0: 0..15; level l > 0: j 2^l for j = 8..15.
+    const auto& lags = correlator.finish().lag_steps;
     ASSERT_EQ(lags.size(), 16u + 5u * 8u);
     EXPECT_EQ(lags[15], 15);
     EXPECT_EQ(lags[16], 16);
     EXPECT_EQ(lags[24], 32);
     EXPECT_EQ(lags.back(), 15 * 32);
     for (std::size_t k = 1; k < lags.size(); ++k) EXPECT_GT(lags[k], lags[k - 1]);
-    const Series s = make_series(particles, 20000, 9);
-    std::size_t after_short = 0;
+    const Series s = make_series(particles, 20000, 9, 0.01);
+    std::size_t after_short = 0, after_first = 0;
     for (int t = 0; t < 20000; ++t) {
         correlator.add(s.velocity[t], s.displacement[t], t < 10000 ? 0 : 1);
-        if (t == 999) after_short = correlator.stored_values();
+        if (t == 0) after_first = correlator.stored_bytes();
+        if (t == 999) after_short = correlator.stored_bytes();
     }
-    EXPECT_EQ(correlator.stored_values(), after_short) << "memory must not grow with the run length";
-    // Lag 0 sees every sample once per particle: Σ |u|² over all samples.
+    EXPECT_EQ(correlator.stored_bytes(), after_short) << "memory must not grow once every level is reached";
+    EXPECT_LT(after_first, after_short) << "a level's ring is made when its first value arrives";
+    // Lag 0 sees every sample once per particle: Σ u_x² over all samples (in single precision).
     double expected = 0.0;
     for (const auto& sample : s.velocity)
-        for (const Vec3& v : sample) expected += v.x * v.x;
-    const auto& sums = correlator.sums();
-    EXPECT_NEAR(sums.vacf[0] + sums.vacf[9 * sums.lags()], expected, 1e-9 * expected);
+        for (const Vec3& v : sample) expected += double(float(v.x)) * double(float(v.x));
+    const auto& sums = correlator.finish();
+    EXPECT_NEAR(sums.vacf[0] + sums.vacf[9 * sums.lags()], expected, 1e-6 * expected);
     EXPECT_EQ(sums.origins[0] + sums.origins[sums.lags()], 20000);
 }
 
-// The sum over particles runs in four fixed lanes whatever vector unit the processor has: the
-// dispatched version must give the bits of the plain lane-by-lane sum written out here, also when
-// N is not a whole number of lanes (the padding adds exact zeros).
-TEST(AccumulatePair, GivesTheBitsOfTheFixedLaneSumOnAnyProcessor) {
-    for (const int particles : {1, 7, 64, 501}) {
-        const Series s = make_series(particles, 3, 11 + particles);
-        edmd::SampleColumns newer(particles), older(particles);
-        newer.assign(s.velocity[2], s.displacement[2]);
-        older.assign(s.velocity[0], s.displacement[0]);
-        double vacf[9] = {}, msd[3] = {};
-        edmd::accumulate_pair(newer, older, vacf, msd);
-        double lane_v[9][4] = {}, lane_m[3][4] = {};
-        for (int i = 0; i < particles; ++i) {
-            const Vec3 a = s.velocity[2][i], b = s.velocity[0][i];
-            const Vec3 d = s.displacement[2][i] - s.displacement[0][i];
-            for (int p = 0; p < 3; ++p) {
-                for (int q = 0; q < 3; ++q) lane_v[3 * p + q][i % 4] += a[p] * b[q];
-                lane_m[p][i % 4] += d[p] * d[p];
-            }
-        }
-        for (int c = 0; c < 9; ++c)
-            EXPECT_EQ(vacf[c], (lane_v[c][0] + lane_v[c][1]) + (lane_v[c][2] + lane_v[c][3])) << "N " << particles << " vacf " << c;
-        for (int c = 0; c < 3; ++c)
-            EXPECT_EQ(msd[c], (lane_m[c][0] + lane_m[c][1]) + (lane_m[c][2] + lane_m[c][3])) << "N " << particles << " msd " << c;
-    }
+// A checkpoint taken mid-batch restores the batch: the sums come out bit for bit as without it.
+TEST(Correlator, SaveAndRestoreMidBatchGiveTheUninterruptedBits) {
+    const int particles = 33, samples = 3000;
+    const Series s = make_series(particles, samples, 21, 0.005);
+    edmd::CorrelatorShape shape{9, 16, 2, 16, 0.005};
+    edmd::Correlator whole(particles, shape, 2);
+    for (int t = 0; t < samples; ++t) whole.add(s.velocity[t], s.displacement[t], t * 2 / samples);
+    edmd::Correlator first(particles, shape, 2);
+    for (int t = 0; t < 1237; ++t) first.add(s.velocity[t], s.displacement[t], t * 2 / samples);
+    edmd::StateWriter out;
+    first.save(out);
+    edmd::Correlator resumed(particles, shape, 2);
+    edmd::StateReader in(out.bytes());
+    resumed.restore(in);
+    EXPECT_TRUE(in.done());
+    for (int t = 1237; t < samples; ++t) resumed.add(s.velocity[t], s.displacement[t], t * 2 / samples);
+    const auto& a = whole.finish();
+    const auto& b = resumed.finish();
+    EXPECT_EQ(a.vacf, b.vacf);
+    EXPECT_EQ(a.msd, b.msd);
+    EXPECT_EQ(a.origins, b.origins);
+    // A checkpoint of another shape is refused.
+    edmd::CorrelatorShape other = shape;
+    other.levels = 8;
+    edmd::Correlator wrong(particles, other, 2);
+    edmd::StateReader again(out.bytes());
+    EXPECT_THROW(wrong.restore(again), edmd::CheckpointError);
 }

@@ -178,9 +178,11 @@ TEST_F(EdstatShear, PsiXyHasTheSignOfShearAndMatchesTheSnapshots) {
         const auto k = static_cast<std::size_t>(std::llround(column_at(t, row, "t") / interval));
         worst = std::max(worst, std::fabs(column_at(t, row, "psi_xy") - c_xy(k) / c0));
     }
-    // The same products of the same stored velocities, summed in another order: round-off (1e-12)
-    // relative to ψ ~ 1; 1e-9 is the bound.
-    EXPECT_LT(worst, 1e-9);
+    // The same products of the same velocities, but the correlator stores them in single precision
+    // (2^-24 ≈ 6e-8 of each value) and sums them in single precision over at most 256 terms a lane:
+    // a few 1e-7 of the sum of |terms|, itself ~4 |C_xy(0)| here (1e-8 seen). 1e-6 is the bound; a
+    // wrong frame, sign or normalisation is off by O(1).
+    EXPECT_LT(worst, 1e-6);
     // ψ_xy is normalised by C_xy(0) itself, so while the correlation lasts it keeps the sign of
     // C_xy(0): positive. (Normalised by the trace or by |C_xy(0)| it would turn negative.) At the
     // first lags, a few hundredths of τ, the correlation has not yet decayed: ψ_xy must stand

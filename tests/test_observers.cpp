@@ -12,8 +12,8 @@ using edmd::Vec3;
 namespace {
 
 // Feeds both correlators from one run, sampling every `interval` by extrapolation.
-void sample_run(edmd::Simulation& sim, double interval, int samples, edmd::ExactCorrelator& exact,
-                edmd::MultipleTauCorrelator& multitau) {
+void sample_run(edmd::Simulation& sim, double interval, int samples, edmd::Correlator& exact,
+                edmd::Correlator& multitau) {
     const int n = sim.size();
     std::vector<Vec3> u(n), d(n);
     const double t0 = sim.time();
@@ -43,11 +43,11 @@ TEST(Observers, MultipleTauAgreesWithExactWithinOnePercentOfPsiZero) {
     sim.run_collisions(108 * 200);
     // Mean free time at φ = 0.4 is ~0.05: sample at a quarter of it.
     const double interval = 0.0125;
-    edmd::ExactCorrelator exact(108, 600, 1);
-    edmd::MultipleTauCorrelator multitau(108, 8, 16, 2, 1);
+    edmd::Correlator exact = edmd::Correlator::exact(108, 600, 1, interval);
+    edmd::Correlator multitau(108, {8, 16, 2, 16, interval}, 1);
     sample_run(sim, interval, 20000, exact, multitau);
-    const auto& e = exact.sums();
-    const auto& m = multitau.sums();
+    const auto& e = exact.finish();
+    const auto& m = multitau.finish();
     int compared = 0;
     for (std::size_t k = 0; k < m.lags(); ++k) {
         const auto lag = m.lag_steps[k];
@@ -56,6 +56,40 @@ TEST(Observers, MultipleTauAgreesWithExactWithinOnePercentOfPsiZero) {
         ++compared;
     }
     EXPECT_GT(compared, 50);  // levels 0 to 5, lags up to 480 samples (6 τ)
+}
+
+// The MSD of one trajectory by both modes: the multiple-tau pairs decimated positions, so its
+// local slope d ln MSD / d ln t follows the exact correlator's (every origin) at every lag they
+// share. Its origins are a subset (every 2^l-th), so the two differ by sampling alone: within a
+// level both lags of a slope share their origins and the difference cancels to ~0.001; at a level's
+// first lag the two lags use different subsets and it is largest (0.005 here, seed 65). Under shear
+// at φ = 0.45 (e = 0.9), N = 500, 12000 samples at 0.01 τ, lags 0.15 τ ... 4.8 τ.
+TEST(Observers, MultipleTauMsdHasTheExactCorrelatorsLocalSlopeAtEveryLag) {
+    auto sim = test::make_simulation(test::make_config(500, 0.45, 0.9, 1.0, 65));
+    sim.run_collisions(500 * 100);
+    const double interval = 0.01;
+    edmd::Correlator exact = edmd::Correlator::exact(500, 500, 1, interval);
+    edmd::Correlator multitau(500, {6, 16, 2, 16, interval}, 1);
+    sample_run(sim, interval, 12000, exact, multitau);
+    const auto& e = exact.finish();
+    const auto& m = multitau.finish();
+    auto msd = [](const edmd::CorrelationSums& s, std::size_t k) {
+        return (s.msd[3 * k] + s.msd[3 * k + 1] + s.msd[3 * k + 2]) / static_cast<double>(s.origins[k]);
+    };
+    int compared = 0;
+    double worst = 0.0;
+    for (std::size_t k = 2; k < m.lags(); ++k) {
+        const auto lag = m.lag_steps[k], previous = m.lag_steps[k - 1];
+        if (lag >= static_cast<std::int64_t>(e.lags())) break;
+        const double ratio = std::log(static_cast<double>(lag) / static_cast<double>(previous));
+        const double slope_m = std::log(msd(m, k) / msd(m, k - 1)) / ratio;
+        const double slope_e = std::log(msd(e, static_cast<std::size_t>(lag)) / msd(e, static_cast<std::size_t>(previous))) / ratio;
+        EXPECT_NEAR(slope_m, slope_e, 0.01) << "lag " << lag << " samples";
+        worst = std::max(worst, std::fabs(slope_m - slope_e));
+        ++compared;
+    }
+    EXPECT_GT(compared, 40);  // levels 0 to 5, lags to 480 samples
+    std::printf("MSD local slopes, multiple-tau against exact: worst difference %.4f over %d lags\n", worst, compared);
 }
 
 // The affine-free displacement in x is ∫Δu_x dt = ∫(V_x − γ̇(Y − L/2)) dt, with V_x and Y the
