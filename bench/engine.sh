@@ -85,84 +85,106 @@ grow_start() {
 }
 
 columns=(N phi restitution shear_rate observers neighbours collisions_per_s_median collisions_per_s_min
-  collisions_per_s_max peak_kib bytes_per_particle whole_run_collisions_per_s_median start_s_median Q6
-  solid_fraction_max Z Z_CS Z_over_Z_CS)
+  collisions_per_s_max on_over_off peak_kib bytes_per_particle observer_bytes_per_particle
+  whole_run_collisions_per_s_median start_s_median Q6 solid_fraction_max Z Z_CS Z_over_Z_CS)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 {
   echo "# edsim throughput on the fluid, $(date -u +%F), cpu: ${cpu:-unknown}, $(nproc) cores, one run at a time"
   echo "# engine $("$edsim" --version), analysis $("$edstat" --version)"
   echo "# starts: for each (N, phi) one fluid, start = \"compressed\" (growth_rate $growth_rate) then $relax + 10 collisions per sphere elastic at rest, seed 1: OUTDIR/starts/; every run starts from its last frame (start = \"file\", its velocities)"
   echo "# collisions_per_s: the production rate of $collisions collisions after 1 (elastic) or $equilibration (sheared) collisions per sphere; median, min, max of $repeats runs of one trajectory"
+  echo "# on_over_off: observers on against off, the median over $repeats pairs of runs made in turn (off, on, off, on, ...); 0.77 = observers take 30 % of the run"
+  echo "# observer_bytes_per_particle: (peak with observers on - peak with them off) / N at the same N: the correlator's rings, its reference and the snapshots held"
   echo "# whole_run_collisions_per_s: the run's collisions over its whole wall time (start and equilibration included); start_s: edsim's set-up, reading and checking the start file"
   echo "# neighbours: what neighbours = \"auto\" takes (lists at rest from phi = 0.4 up, cells under shear or below)"
   echo "# peak_kib: the process's peak resident memory, libraries included (about 15 MiB of it)"
   echo "# bytes_per_particle: (peak - peak of the smallest N) / (N - smallest N), the memory the engine adds per sphere"
-  echo "# observers on: interval 0.005, multiple-tau 20 levels x 16 points (768 B per sphere per level reached: a run of T samples reaches about log2(T/16) levels), thermo 1.0, snapshots 10.0"
+  echo "# observers on: interval 0.005, multiple-tau 20 levels x 16 points (single precision; 384 B of velocities per sphere, then about 108 B of positions per level reached: a run of T samples reaches about log2(T/8) levels), thermo 1.0, snapshots 10.0"
   echo "# the state timed (edstat summary of the last run): Q6 global Steinhardt of the final state (\"-\" where edstat summary ran out of SUMMARY_BUDGET = $summary_budget s: then Z from the run file); solid_fraction_max from edstat summary (\"-\" where it has no such column); Z = P/(rho T) over the timed collisions (under shear the sheared state's); Z_CS = (1+phi+phi^2-phi^3)/(1-phi)^3 and Z_over_Z_CS at rest only (\"-\" under shear)"
   (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
 smallest=$(printf '%s\n' $sizes | head -1)
+# run_point CONFIG: one timed run; sets line to edsim's summary line.
+run_point() { line=$("$edsim" run "$1" -o "$work/run.h5" --quiet 2>&1 | grep ' collisions in '); }
+declare -A base_peak=()
 for phi in $phis; do
   for n in $sizes; do grow_start "$n" "$phi"; done
-  for observers in $observer_modes; do
-    declare -A base_peak=()
-    for n in $sizes; do
-      for case in elastic sheared; do
-        if [ "$case" = elastic ]; then
-          e=1.0 rate=0.0 settle=1
-          neighbours=$(awk -v p="$phi" 'BEGIN { print (p >= 0.4) ? "lists" : "cells" }')
-        else
-          e=0.9 rate=1.0 settle=$equilibration neighbours=cells
-        fi
-        per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
+  for n in $sizes; do
+    for case in elastic sheared; do
+      if [ "$case" = elastic ]; then
+        e=1.0 rate=0.0 settle=1
+        neighbours=$(awk -v p="$phi" 'BEGIN { print (p >= 0.4) ? "lists" : "cells" }')
+      else
+        e=0.9 rate=1.0 settle=$equilibration neighbours=cells
+      fi
+      per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
+      declare -A rates=() whole=() start=() peak=()
+      for observers in $observer_modes; do
         config="$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
         if [ "$observers" = off ]; then sample=$sample_off; else sample=$sample_on; fi
         printf "[system]\nstart = \"file\"\nstart_file = \"%s\"\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = %s\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n$sample" \
           "$starts/N${n}_phi${phi}.h5" "$e" "$rate" "$settle" "$per_particle" > "$config"
-        rates=() whole=() start=()
-        peak=0
-        for _ in $(seq "$repeats"); do
-          line=$("$edsim" run "$config" -o "$work/run.h5" --quiet 2>&1 | grep ' collisions in ')
-          whole+=("$(pick "$line" '.* collisions in [0-9.e+-]+ s \(([0-9.e+-]+) \/s;.*')")
-          rates+=("$(pick "$line" '.*; production ([0-9.e+-]+) \/s[;)].*')")
-          start+=("$(pick "$line" '.*; start ([0-9.e+-]+) s\).*')")
+        peak[$observers]=0
+      done
+      # The modes run in turn (off, on, off, on, ...), so that both see the machine as it is: the
+      # ratio on/off is taken run pair by run pair and its median reported.
+      ratios=()
+      for _ in $(seq "$repeats"); do
+        for observers in $observer_modes; do
+          run_point "$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
+          whole[$observers]+=" $(pick "$line" '.* collisions in [0-9.e+-]+ s \(([0-9.e+-]+) \/s;.*')"
+          this=$(pick "$line" '.*; production ([0-9.e+-]+) \/s[;)].*')
+          rates[$observers]+=" $this"
+          start[$observers]+=" $(pick "$line" '.*; start ([0-9.e+-]+) s\).*')"
           kib=$(pick "$line" '.*peak memory ([0-9]+) KiB.*')
-          [ "$kib" -gt "$peak" ] && peak=$kib
+          [ "$kib" -gt "${peak[$observers]}" ] && peak[$observers]=$kib
+          if [ "$observers" = off ]; then off_rate=$this; elif [ -n "${off_rate:-}" ]; then
+            ratios+=("$(awk -v a="$this" -v b="$off_rate" 'BEGIN { printf "%.4f", a / b }')")
+          fi
         done
-        if state_summary "$work/run.h5" "$n" "$work/summary.tsv"; then
-          q6=$(fmt "$(column "$work/summary.tsv" Q6)" %.4f)
-          solid=$(fmt "$(column "$work/summary.tsv" solid_fraction_max)" %.4f)
-          z=$(fmt "$(column "$work/summary.tsv" Z)" %.4f)
-        else
-          q6=- solid=-
-          z=$(z_of_run "$work/run.h5" "$n")
-        fi
-        if [ "$case" = elastic ]; then
-          z_cs=$(awk -v p="$phi" 'BEGIN { printf "%.4f", (1 + p + p * p - p * p * p) / (1 - p) ^ 3 }')
-          z_ratio=$(awk -v z="$z" -v c="$z_cs" 'BEGIN { printf "%.4f", z / c }')
-        else
-          z_cs=- z_ratio=-
-        fi
-        sorted=$(printf '%s\n' "${rates[@]}" | sort -g)
+        off_rate=
+      done
+      if state_summary "$work/run.h5" "$n" "$work/summary.tsv"; then
+        q6=$(fmt "$(column "$work/summary.tsv" Q6)" %.4f)
+        solid=$(fmt "$(column "$work/summary.tsv" solid_fraction_max)" %.4f)
+        z=$(fmt "$(column "$work/summary.tsv" Z)" %.4f)
+      else
+        q6=- solid=-
+        z=$(z_of_run "$work/run.h5" "$n")
+      fi
+      if [ "$case" = elastic ]; then
+        z_cs=$(awk -v p="$phi" 'BEGIN { printf "%.4f", (1 + p + p * p - p * p * p) / (1 - p) ^ 3 }')
+        z_ratio=$(awk -v z="$z" -v c="$z_cs" 'BEGIN { printf "%.4f", z / c }')
+      else
+        z_cs=- z_ratio=-
+      fi
+      for observers in $observer_modes; do
+        sorted=$(printf '%s\n' ${rates[$observers]} | sort -g)
         median=$(median_of <<< "$sorted")
         min=$(head -1 <<< "$sorted")
         max=$(tail -1 <<< "$sorted")
-        whole_median=$(printf '%s\n' "${whole[@]}" | median_of)
-        start_median=$(printf '%s\n' "${start[@]}" | median_of)
+        whole_median=$(printf '%s\n' ${whole[$observers]} | median_of)
+        start_median=$(printf '%s\n' ${start[$observers]} | median_of)
+        key="$case-$observers"
         if [ "$n" = "$smallest" ]; then
-          base_peak[$case]=$peak
+          base_peak[$key]=${peak[$observers]}
           bytes=-
         else
-          bytes=$(awk -v k="$peak" -v b="${base_peak[$case]}" -v n="$n" -v s="$smallest" \
+          bytes=$(awk -v k="${peak[$observers]}" -v b="${base_peak[$key]}" -v n="$n" -v s="$smallest" \
             'BEGIN { printf "%.0f", (k - b) * 1024 / (n - s) }')
         fi
-        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" "$rate" \
-          "$observers" "$neighbours" "$median" "$min" "$max" "$peak" "$bytes" "$whole_median" "$start_median" \
-          "$q6" "$solid" "$z" "$z_cs" "$z_ratio" >> "$table.partial"
-        echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s, peak $peak KiB, Q6 $q6, Z $z (Z_CS $z_cs)" >&2
+        ratio=- observer_bytes=-
+        if [ "$observers" = on ] && [ "${#ratios[@]}" -gt 0 ]; then
+          ratio=$(printf '%s\n' "${ratios[@]}" | sort -g | median_of)
+          observer_bytes=$(awk -v a="${peak[on]}" -v b="${peak[off]}" -v n="$n" 'BEGIN { printf "%.0f", (a - b) * 1024 / n }')
+        fi
+        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" \
+          "$rate" "$observers" "$neighbours" "$median" "$min" "$max" "$ratio" "${peak[$observers]}" "$bytes" \
+          "$observer_bytes" "$whole_median" "$start_median" "$q6" "$solid" "$z" "$z_cs" "$z_ratio" >> "$table.partial"
+        echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s (on/off $ratio), peak ${peak[$observers]} KiB, Q6 $q6, Z $z (Z_CS $z_cs)" >&2
       done
+      unset rates whole start peak
     done
-    unset base_peak
   done
 done
 mv "$table.partial" "$table"
