@@ -32,19 +32,28 @@ EDPRESET := $(BUILD)/study/edpreset
 P := $(OUT)/$(PRESET)
 MANIFEST := figures/data-$(PRESET).sha256
 
-.PHONY: all study deps build check test bench-engine bench-shell bench-checkpoint bench-reference bench mutants clean verify rehash ci-study FORCE
+.PHONY: all study results deps build check test bench-engine bench-shell bench-checkpoint bench-reference bench mutants clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
 # `make all` runs the study on every core unless the caller chose the parallelism with -j. The
-# paper preset's report carries the methods preset's sections, so that preset is built first.
+# paper preset's report carries the methods preset's sections, so both presets' runs, tables and
+# figures are made first, side by side under one job server (neither waits for the other's last
+# long run with a core idle), and the report last.
 PARALLEL = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(JOBS))
 all: build
 ifeq ($(PRESET),paper)
-	@$(MAKE) --no-print-directory $(PARALLEL) PRESET=methods study
-	@$(MAKE) --no-print-directory $(PARALLEL) PRESET=paper INCLUDE_METHODS=1 study
+	@$(MAKE) --no-print-directory $(PARALLEL) paper-and-methods-results
+	@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=paper INCLUDE_METHODS=1 study
 else
 	@$(MAKE) --no-print-directory $(PARALLEL) study
 endif
+
+.PHONY: paper-and-methods-results methods-results paper-results
+paper-and-methods-results: methods-results paper-results
+methods-results:
+	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=methods results
+paper-results:
+	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=paper results
 
 # ---------------------------------------------------------------- setup and build
 
@@ -121,7 +130,7 @@ $(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # Goals that need no preset do not read (or make) the fragment.
-NO_PRESET_GOALS := all deps build check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
+NO_PRESET_GOALS := all paper-and-methods-results methods-results paper-results deps build check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
 ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.
@@ -272,7 +281,8 @@ $(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_r
 	mv $(P)/report.partial.pdf $@
 
 # A preset with report = false (methods) ends at its figures: the paper's report shows them.
-study: $(if $(PRESET_REPORT),$(P)/report.pdf,$(FIGURES) $(HASHED_TABLES))
+results: $(FIGURES) $(HASHED_TABLES) $(if $(PRESET_REPORT),$(P)/tables/timing.tsv)
+study: $(if $(PRESET_REPORT),$(P)/report.pdf,results)
 
 # ---------------------------------------------------------------- hashes
 
