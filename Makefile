@@ -32,7 +32,7 @@ EDPRESET := $(BUILD)/study/edpreset
 P := $(OUT)/$(PRESET)
 MANIFEST := figures/data-$(PRESET).sha256
 
-.PHONY: all study results deps build check test bench-engine bench-shell bench-checkpoint bench-reference bench mutants clean verify rehash ci-study FORCE
+.PHONY: all study results deps build build-study check test bench-engine bench-shell bench-checkpoint bench-reference bench mutants clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
 # `make all` runs the study on every core unless the caller chose the parallelism with -j. The
@@ -40,7 +40,7 @@ MANIFEST := figures/data-$(PRESET).sha256
 # figures are made first, side by side under one job server (neither waits for the other's last
 # long run with a core idle), and the report last.
 PARALLEL = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(JOBS))
-all: build
+all: build-study
 ifeq ($(PRESET),paper)
 	@$(MAKE) --no-print-directory $(PARALLEL) paper-and-methods-results
 	@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=paper INCLUDE_METHODS=1 study
@@ -71,10 +71,15 @@ $(BUILD)/CMakeCache.txt: $(BUILD)/deps.stamp CMakeLists.txt
 build: $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j $(JOBS)
 
+# What the study runs: the three binaries without the tests (half the build's time).
+STUDY_TARGETS := --target edsim edstat edpreset
+build-study: $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j $(JOBS) $(STUDY_TARGETS)
+
 # The binaries are always handed to CMake, which relinks only what changed; make then compares
 # their times, so an unchanged engine reruns nothing.
 $(EDSIM) $(EDSTAT) $(EDPRESET) &: $(if $(SKIP_BUILD),,$(BUILD)/CMakeCache.txt FORCE)
-	$(if $(SKIP_BUILD),@true,@MAKEFLAGS= cmake --build $(BUILD) -j $(JOBS) > $(BUILD)/build.log || { cat $(BUILD)/build.log; exit 1; })
+	$(if $(SKIP_BUILD),@true,@MAKEFLAGS= cmake --build $(BUILD) -j $(JOBS) $(STUDY_TARGETS) > $(BUILD)/build.log || { cat $(BUILD)/build.log; exit 1; })
 
 check: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
@@ -130,7 +135,7 @@ $(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # Goals that need no preset do not read (or make) the fragment.
-NO_PRESET_GOALS := all paper-and-methods-results methods-results paper-results deps build check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
+NO_PRESET_GOALS := all paper-and-methods-results methods-results paper-results deps build build-study check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
 ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.
