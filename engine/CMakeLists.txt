@@ -6,7 +6,23 @@ add_custom_target(engine_version_source
   BYPRODUCTS ${VERSION_SOURCE}
   COMMENT "engine version" VERBATIM)
 
-add_library(engine STATIC
+# The correlator's inner sums, one source compiled once per instruction set into its own namespace
+# (correlator_kernels.cpp); correlator_dispatch.cpp picks one at run time. All give the same bits.
+foreach(isa_flags IN ITEMS "avx512|-mavx512f" "avx2|-mavx2 -mfma" "portable|")
+  string(REPLACE "|" ";" isa_flags "${isa_flags}")
+  list(GET isa_flags 0 isa)
+  list(LENGTH isa_flags has_flags)
+  add_library(correlator_kernels_${isa} OBJECT correlator_kernels.cpp)
+  target_compile_definitions(correlator_kernels_${isa} PRIVATE KERNEL_ISA=${isa})
+  if(has_flags GREATER 1)
+    list(GET isa_flags 1 flags)
+    separate_arguments(flags)
+    target_compile_options(correlator_kernels_${isa} PRIVATE ${flags})
+  endif()
+  list(APPEND CORRELATOR_KERNELS $<TARGET_OBJECTS:correlator_kernels_${isa}>)
+endforeach()
+
+add_library(engine STATIC ${CORRELATOR_KERNELS} correlator_dispatch.cpp
   calendar.cpp checkpoint.cpp compressed_start.cpp config.cpp correlator.cpp crystallisation_watch.cpp initial_state.cpp oracle.cpp
   progress.cpp run.cpp run_file.cpp simulation.cpp start_file.cpp start_file_h5md.cpp start_file_xyz.cpp ${VERSION_SOURCE})
 add_dependencies(engine engine_version_source)

@@ -1,5 +1,6 @@
 #include "correlator.hpp"
 
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -16,100 +17,25 @@ void CorrelationSums::resize(int block_count) {
 
 namespace {
 
-constexpr std::size_t lanes = 16;
+constexpr std::size_t lanes = kernels::lanes;
 // Spheres summed together: a tile's rings (a few tens of kB at the paper's shape) stay in the
 // first- and second-level caches while every lag of the batch passes over them.
 constexpr std::size_t tile = 256;
 
-// Sixteen lanes of single precision as one value (GCC's vector extension): the operations are
-// lane by lane, so AVX-512 does one instruction where SSE does four, with the same bits.
-typedef float Lanes __attribute__((vector_size(lanes * sizeof(float))));
-
-// Sixteen floats from a column (64-byte aligned: the columns are whole lanes of a 64-byte aligned
-// array). A macro, not a function: a function returning a 64-byte vector has an ABI that depends on
-// the target, which GCC warns about for the baseline clone.
-#define LOAD_LANES(column, at) (*reinterpret_cast<const Lanes*>((column) + (at)))
-
-typedef double HalfLanes __attribute__((vector_size(lanes / 2 * sizeof(double))));
-typedef double Quarter __attribute__((vector_size(lanes / 4 * sizeof(double))));
-typedef double Eighth __attribute__((vector_size(lanes / 8 * sizeof(double))));
-
-// Adds the double sum of the 16 lanes of each of the 12 partial sums to out, in a fixed tree
-// (lane l with l + 8, then with l + 4, l + 2, l + 1).
-void add_lanes(const Lanes (&partial)[12], double* out) {
-    for (int c = 0; c < 12; ++c) {
-        typedef float Half __attribute__((vector_size(lanes / 2 * sizeof(float))));
-        Half low, high;
-        __builtin_memcpy(&low, &partial[c], sizeof low);
-        __builtin_memcpy(&high, reinterpret_cast<const char*>(&partial[c]) + sizeof low, sizeof high);
-        const HalfLanes eight = __builtin_convertvector(low, HalfLanes) + __builtin_convertvector(high, HalfLanes);
-        const Quarter four = Quarter{eight[0], eight[1], eight[2], eight[3]} + Quarter{eight[4], eight[5], eight[6], eight[7]};
-        const Eighth two = Eighth{four[0], four[1]} + Eighth{four[2], four[3]};
-        out[c] += two[0] + two[1];
-    }
-}
-
-// The nine products a_a b_b and the three squares of d into the partial sums.
-inline void add_term(Lanes (&partial)[12], const Lanes (&a)[3], const Lanes (&b)[3], const Lanes (&d)[3]) {
-    for (int p = 0; p < 3; ++p)
-        for (int q = 0; q < 3; ++q) partial[3 * p + q] += a[p] * b[q];
-    for (int c = 0; c < 3; ++c) partial[9 + c] += d[c] * d[c];
-}
-
-// Level 0, lag j: for each sample s of the batch, now[t] points at the columns of s (Δu, then D,
-// each three columns `stride` apart) and now[t − j] at those of s − j; the sums are Δu_a(s) Δu_b(s − j) and (D(s) − D(s − j))². Compiled for
-// AVX-512, AVX2 and the baseline and picked at load time; no product is fused into an addition
-// (-ffp-contract=off), so all three give the same bits.
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void sum_sampled(const Columns* now, std::size_t count, std::size_t lag, std::size_t stride, std::size_t begin,
-                 std::size_t end, double* out) {
-    Lanes partial[12] = {};
-    for (std::size_t t = 0; t < count; ++t) {
-        const float* const u = now[t][0];
-        const float* const d = now[t][1];
-        const float* const older_u = (&now[t] - lag)[0][0];
-        const float* const older_d = (&now[t] - lag)[0][1];
-        for (std::size_t i = begin; i < end; i += lanes) {
-            Lanes a[3], b[3], dd[3];
-            for (int c = 0; c < 3; ++c) {
-                a[c] = LOAD_LANES(u + c * stride, i);
-                b[c] = LOAD_LANES(older_u + c * stride, i);
-                dd[c] = LOAD_LANES(d + c * stride, i) - LOAD_LANES(older_d + c * stride, i);
-            }
-            add_term(partial, a, b, dd);
-        }
-    }
-    add_lanes(partial, out);
-}
-
-// Level l > 0, window W = m^l samples: terms point at the D columns of (s, s − W, s − jW,
-// s − (j + 1)W), each three columns `stride` apart, and give the
-// window displacements a = D(s) − D(s − W), b = D(s − jW) − D(s − (j + 1)W), their products a_a b_b
-// (W²δ² times the product of the window-averaged Δu) and (D(s) − D(s − jW))².
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void sum_windowed(const Term* terms, std::size_t count, std::size_t stride, std::size_t begin, std::size_t end,
-                  double* out) {
-    Lanes partial[12] = {};
-    for (std::size_t t = 0; t < count; ++t) {
-        const Term p = terms[t];
-        for (std::size_t i = begin; i < end; i += lanes) {
-            Lanes a[3], b[3], d[3];
-            for (int c = 0; c < 3; ++c) {
-                const Lanes now = LOAD_LANES(p[0] + c * stride, i), then = LOAD_LANES(p[2] + c * stride, i);
-                a[c] = now - LOAD_LANES(p[1] + c * stride, i);
-                b[c] = then - LOAD_LANES(p[3] + c * stride, i);
-                d[c] = now - then;
-            }
-            add_term(partial, a, b, d);
-        }
-    }
-    add_lanes(partial, out);
+// Floats from one column to the next: whole lanes (64 bytes), and an odd number of them. With an
+// even number (N = 500 gives 512 floats, 2 kB) the columns a chunk of 16 spheres reads, at the same
+// offset of arrays 2 kB apart, fall into two or four of the first-level cache's 64 sets and evict
+// each other; with an odd number they spread over all of them.
+std::size_t column_stride(int particles) {
+    std::size_t chunks = (static_cast<std::size_t>(std::max(particles, 1)) + lanes - 1) / lanes;
+    if (chunks % 2 == 0) ++chunks;
+    return chunks * lanes;
 }
 
 }  // namespace
 
 Correlator::Correlator(int particles, const CorrelatorShape& shape, int blocks)
-    : particles_(particles), stride_((static_cast<std::size_t>(std::max(particles, 1)) + lanes - 1) / lanes * lanes),
+    : particles_(particles), stride_(column_stride(particles)),
       shape_(shape) {
     const int p = shape.points, m = shape.averaging;
     if (particles < 1 || shape.levels < 1 || p < 2 || shape.batch < 1 || blocks < 1 || !(shape.interval > 0.0))
@@ -229,7 +155,7 @@ void Correlator::sum_batch() {
     // The level-0 columns of every sample the batch reaches back to, looked up once.
     const std::int64_t oldest = std::max<std::int64_t>(0, first - (p - 1));
     columns_.clear();
-    for (std::int64_t s = oldest; s < end; ++s) columns_.push_back({velocity(s), displacement(s)});
+    for (std::int64_t s = oldest; s < end; ++s) columns_.insert(columns_.end(), {velocity(s), displacement(s)});
     for (int j = 0; j < p; ++j) {
         const std::int64_t from = std::max<std::int64_t>(first, j);
         if (from < end)
@@ -246,31 +172,42 @@ void Correlator::sum_batch() {
         auto d = [&](std::int64_t s) { return grid_[static_cast<std::size_t>((s - grid_oldest) / w)]; };
         const double window = static_cast<double>(w) * shape_.interval;
         for (int j = p / m; j < p; ++j) {
-            const std::size_t begin = terms_.size();
+            const std::size_t begin = terms_.size() / 4;
             for (std::int64_t s = std::max(on_grid, (j + 1) * w); s < end; s += w)
-                terms_.push_back({d(s), d(s - w), d(s - j * w), d(s - (j + 1) * w)});
-            if (terms_.size() > begin)
+                terms_.insert(terms_.end(), {d(s), d(s - w), d(s - j * w), d(s - (j + 1) * w)});
+            if (terms_.size() / 4 > begin)
                 lags_.push_back({levels_[l].first_lag + j - p / m, true, 1.0 / (window * window), begin,
-                                 terms_.size() - begin});
+                                 terms_.size() / 4 - begin});
         }
     }
     const std::size_t lag_count = sums_.lags();
     const std::size_t block_start = static_cast<std::size_t>(batch_block_) * lag_count;
-    for (const LagTerms& lag : lags_) sums_.origins[block_start + lag.index] += static_cast<std::int64_t>(lag.count);
-    // Tile by tile, so that the tile's columns stay in cache across the lags; each tile's sums
+    runs_.clear();
+    for (const LagTerms& lag : lags_) {
+        sums_.origins[block_start + lag.index] += static_cast<std::int64_t>(lag.count);
+        runs_.push_back({lag.first, lag.count, static_cast<std::size_t>(lag.index)});  // level 0: index = lag
+    }
+    // Tile by tile, in groups of lags of one kind (the level-0 lags come first); each tile's sums
     // are added in tile order.
+    const kernels::Kernels& sum = kernels::correlator_kernels();
+    tile_sums_.resize(12 * lags_.size());
     for (std::size_t begin = 0; begin < stride_; begin += tile) {
         const std::size_t stop = std::min(stride_, begin + tile);
-        for (const LagTerms& lag : lags_) {
-            double sum[12] = {};
-            if (lag.windowed)
-                sum_windowed(&terms_[lag.first], lag.count, stride_, begin, stop, sum);
+        std::fill(tile_sums_.begin(), tile_sums_.end(), 0.0);
+        for (std::size_t g = 0; g < lags_.size();) {
+            const bool windowed = lags_[g].windowed;
+            std::size_t n = 1;
+            while (n < kernels::group && g + n < lags_.size() && lags_[g + n].windowed == windowed) ++n;
+            if (windowed)
+                sum.windowed(terms_.data(), &runs_[g], n, stride_, begin, stop, &tile_sums_[12 * g]);
             else
-                sum_sampled(&columns_[lag.first], lag.count, static_cast<std::size_t>(lag.index), stride_, begin, stop,
-                            sum);
-            const std::size_t at_lag = block_start + lag.index;
-            for (int c = 0; c < 9; ++c) sums_.vacf[9 * at_lag + c] += sum[c] * lag.scale;
-            for (int c = 0; c < 3; ++c) sums_.msd[3 * at_lag + c] += sum[9 + c];
+                sum.sampled(columns_.data(), &runs_[g], n, stride_, begin, stop, &tile_sums_[12 * g]);
+            g += n;
+        }
+        for (std::size_t k = 0; k < lags_.size(); ++k) {
+            const std::size_t at_lag = block_start + lags_[k].index;
+            for (int c = 0; c < 9; ++c) sums_.vacf[9 * at_lag + c] += tile_sums_[12 * k + c] * lags_[k].scale;
+            for (int c = 0; c < 3; ++c) sums_.msd[3 * at_lag + c] += tile_sums_[12 * k + 9 + c];
         }
     }
 }

@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "checkpoint.hpp"
+#include "correlator_kernels.hpp"
 #include "huge_pages.hpp"
 #include "vec3.hpp"
 
@@ -72,11 +73,6 @@ struct SampleSlot {
     float* velocity[3];
     float* displacement[3];
 };
-
-// Where a sample's three columns start (each `stride` floats): at level 0 its Δu and its D; above,
-// a term's four samples of D.
-using Columns = std::array<const float*, 2>;
-using Term = std::array<const float*, 4>;
 
 struct CorrelatorShape {
     int levels = 20, points = 16, averaging = 2;
@@ -142,12 +138,16 @@ private:
         int index;          // into lag_steps
         bool windowed;      // level > 0
         double scale;       // multiplies the vacf sums: 1/(W δ)² for the window displacements
-        std::size_t first, count;  // level 0: into columns_ (the batch's first sample); above, into terms_
+        std::size_t first, count;  // level 0: the batch's first sample in columns_; above, the first term
     };
-    std::vector<Columns> columns_;  // level 0: the samples the batch reaches, from the oldest
-    std::vector<Term> terms_;
+    // Where three columns start (each `stride_` floats): level 0, two per sample the batch reaches,
+    // from the oldest (its Δu, its D); above, four per term (D at s, s - W, s - jW, s - (j + 1)W).
+    std::vector<const float*> columns_;
+    std::vector<const float*> terms_;
     std::vector<const float*> grid_;  // one level's D columns, on its grid
     std::vector<LagTerms> lags_;
+    std::vector<kernels::LagRun> runs_;  // lags_ as the kernels read them
+    std::vector<double> tile_sums_;      // 12 per lag: one tile's sums
 };
 
 }  // namespace edmd

@@ -12,8 +12,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "correlator.hpp"
+#include "huge_pages.hpp"
 
 using edmd::Vec3;
 
@@ -270,4 +272,51 @@ TEST(Correlator, SaveAndRestoreMidBatchGiveTheUninterruptedBits) {
     edmd::Correlator wrong(particles, other, 2);
     edmd::StateReader again(out.bytes());
     EXPECT_THROW(wrong.restore(again), edmd::CheckpointError);
+}
+
+// The kernels compiled for each instruction set (AVX-512, AVX2 with FMA, portable) do the same
+// operations in the same order with exactly rounded fma: on random columns, every version this
+// processor runs gives the same bits, for both sums, several lag groups and a tile's sub-range.
+TEST(CorrelatorKernels, EveryInstructionSetGivesTheSameBits) {
+    namespace k = edmd::kernels;
+    const k::Kernels* versions[3];
+    const int count = k::runnable_kernels(versions, 3);
+    ASSERT_GE(count, 1);
+    EXPECT_EQ(std::string(versions[count - 1]->instruction_set), "portable");
+    if (count == 1) GTEST_SKIP() << "only the portable kernels run on this processor";
+    const std::size_t stride = 3 * k::lanes * 5, samples = 40;  // 5 chunks of columns, 40 samples
+    edmd::LargeArray<float> data(samples * 2 * 3 * stride);
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 5);
+    for (float& x : data) x = static_cast<float>(gsl_ran_gaussian(rng, 1.0));
+    gsl_rng_free(rng);
+    std::vector<const float*> now, terms;
+    for (std::size_t t = 0; t < samples; ++t) {
+        now.push_back(&data[(2 * t) * 3 * stride]);
+        now.push_back(&data[(2 * t + 1) * 3 * stride]);
+    }
+    for (std::size_t t = 0; t + 3 < samples; ++t)
+        for (std::size_t point = 0; point < 4; ++point) terms.push_back(now[2 * (t + point) + 1]);
+    std::vector<k::LagRun> runs;
+    for (std::size_t lag = 0; lag < 16; ++lag) runs.push_back({20, 12, lag});
+    const std::size_t begin = k::lanes, end = 4 * k::lanes;  // a sub-range, as a tile is
+    std::vector<double> first(12 * runs.size()), other(12 * runs.size());
+    for (int kind = 0; kind < 2; ++kind) {
+        auto sum = [&](const k::Kernels& v, std::vector<double>& out) {
+            std::fill(out.begin(), out.end(), 0.25);  // the kernels add to what is there
+            if (kind == 0)
+                v.sampled(now.data(), runs.data(), runs.size(), stride, begin, end, out.data());
+            else
+                v.windowed(terms.data(), runs.data(), runs.size(), stride, begin, end, out.data());
+        };
+        sum(*versions[0], first);
+        for (int v = 1; v < count; ++v) {
+            sum(*versions[v], other);
+            for (std::size_t c = 0; c < first.size(); ++c)
+                ASSERT_EQ(std::bit_cast<std::uint64_t>(first[c]), std::bit_cast<std::uint64_t>(other[c]))
+                    << (kind == 0 ? "sampled" : "windowed") << " sum " << c << ": " << versions[0]->instruction_set
+                    << " against " << versions[v]->instruction_set;
+        }
+        EXPECT_NE(first[12], 0.25);
+    }
 }
