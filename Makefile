@@ -282,7 +282,7 @@ METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METH
 $(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(METHODS_INPUTS)
 	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),$(METHODS))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
-	  pandoc report.filled.md --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
+	  pandoc report.filled.md --columns=150 --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
 	mv $(P)/report.partial.pdf $@
 
 # A preset with report = false (methods) ends at its figures: the paper's report shows them.

@@ -4,7 +4,7 @@
 stem = ARG1
 load 'figures/common.gp'
 n = ARGC - 1
-set xlabel '{/Symbol g}t'
+set xlabel 'γ̇t'
 set ylabel '{/Symbol y}_{ii}(t)'
 set xrange [0:0.6]
 set yrange [-0.1:1.05]

@@ -7,7 +7,7 @@ n = (ARGC - 1) / 2
 set logscale xy
 set format y '10^{%L}'
 set format x '10^{%L}'
-set xlabel '{/Symbol g}t  (strain; {/Symbol g} = shear rate)'
+set xlabel 'γ̇t  (strain; γ̇ = shear rate)'
 set ylabel '{/Symbol y}(t)'
 set yrange [1e-4:1.5]
 set xrange [0.004:30]
@@ -33,7 +33,7 @@ plot for [k = 1:n] ARGV[k + 1] using (column(c_x[k])):(psi(k) > 2 * err(k) ? psi
        with yerrorbars ls k title sprintf('{/Symbol f} = %s', label[k]), \
      for [k = 1:n] ARGV[k + 1] using (column(c_x[k])):(-psi(k) > 2 * err(k) ? -psi(k) : NaN):(err(k)) with yerrorbars ls 10 + k notitle, \
      for [k = 1:n] (x <= 1.5 * t2[k] ? amplitude[k] * exp(-x / tau[k]) : NaN) \
-       with lines ls k dt 1 title sprintf('exp(-{/Symbol g}t / %.3f)', tau[k]), \
+       with lines ls k dt 1 title sprintf('exp(-γ̇t / %.3f)', tau[k]), \
      guide(x, 2.5) with lines lc rgb 'black' dt 4 lw 1 title 'slope -5/2', \
      guide(x, 3.5) with lines lc rgb 'black' dt 3 lw 1 title 'slope -7/2', \
      guide(x, 3.75) with lines lc rgb 'black' dt 2 lw 1 title 'slope -15/4'

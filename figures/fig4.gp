@@ -9,7 +9,7 @@ set output stem . '.pdf'
 set logscale xy
 set format y '10^{%L}'
 set format x '10^{%L}'
-set xlabel '{/Symbol g}t'
+set xlabel 'γ̇t'
 set key top left
 set xrange [0.004:*]
 directions = "msd_x msd_z msd_y"

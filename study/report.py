@@ -11,6 +11,7 @@ methods preset's sections come from methods_report.py, tables are read by tables
 """
 import math
 import re
+import subprocess
 import sys
 import tomllib
 from pathlib import Path
@@ -104,9 +105,27 @@ class Study:
         v['production'] = number(first['run']['production'])
         v['blocks'] = str(first['run']['blocks'])
         v['interval'] = number(first['sample']['interval'])
+        v['engine_line'] = self.engine_line()
         crystals = [r for r in self.runs if self.summary[r]['crystallised'] == 1]
         v['crystallised_runs'] = ', '.join(crystals) if crystals else 'none'
         return v
+
+    def engine_line(self):
+        """The engine version every run file records (/parameters/engine_version), and the date of
+        that commit when git knows it: the report's date is that of the code that made its data."""
+        import h5py
+        versions = set()
+        for r in self.runs:
+            with h5py.File(self.dir / 'runs' / f'{r}.h5', 'r') as run:
+                versions.add(run['parameters/engine_version'][()].decode())
+        line = 'engine edsim ' + ', '.join(sorted(versions))
+        commit = sorted(versions)[0].split('-dirty')[0].split('-')[-1].removeprefix('g')
+        try:
+            date = subprocess.run(['git', 'show', '-s', '--format=%cs', commit], capture_output=True, text=True,
+                                  cwd=Path(__file__).parent, timeout=10).stdout.strip()
+        except (OSError, subprocess.TimeoutExpired):
+            date = ''
+        return line + (f' of {date}' if date else '')
 
     # ---- the tables the template places
 
@@ -125,7 +144,8 @@ class Study:
         for r in self.runs:
             s = self.summary[r]
             rows.append([r, number(s['T']), number(s['T_over_shear2']), number(s['Z']), number(s['Z_CS']),
-                         number(s['Pxy']), number(s['collision_rate']), number(s['D']), number(s['Q6']),
+                         number(s['Pxy']), number(s['collision_rate']),
+                         number(s['D']) + ('$^\\dagger$' if s['crystallised'] == 1 else ''), number(s['Q6']),
                          'yes' if s['crystallised'] == 1 else 'no', int(s['overlaps'])])
         return markdown_table(['run', '$T$', '$T/\\dot\\gamma^2$', '$Z$', '$Z_{CS}$', '$P_{xy}$', 'coll. rate',
                                '$D$', '$Q_6$', 'crystal', 'overlaps'], rows)

@@ -3,7 +3,7 @@
 #   study_pipeline.sh SOURCE_DIR BUILD_DIR CASE
 # CASE incremental: a second `make` remakes nothing; changing one run's phi in the preset remakes
 #   exactly that run and what depends on it; the report PDF rebuilt from the same inputs is
-#   byte-identical.
+#   byte-identical, and its pages pass tests/check_report_pages.py (A4, figures beside their headings).
 # CASE parallel: -j1 and -j2 give byte-identical tables, which match figures/data-ci.sha256; a
 #   table altered by one byte makes `make verify` fail, naming that table.
 # CASE methods: the methods preset in miniature (sweeps with outcomes, ladders, starts) and the ci
@@ -34,6 +34,9 @@ incremental)
   preset="$work/presets/ci.toml"
   study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/first.log" 2>&1 || { cat "$work/first.log"; fail "first build"; }
   grep -q 'Not built' "$work/out/ci/report.filled.md" || fail "a report without the methods preset must say so"
+  # The pages as a reader sees them: A4, each figure on the page of its heading, captions named as
+  # the headings, the engine version and the paper's citation.
+  /usr/bin/python3 "$src/tests/check_report_pages.py" "$work/out/ci/report.pdf" || fail "the report's pages (above)"
   stamps "$work/out/ci" > "$work/before"
   study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/second.log" 2>&1 || { cat "$work/second.log"; fail "second build"; }
   stamps "$work/out/ci" > "$work/after"
