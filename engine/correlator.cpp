@@ -1,6 +1,5 @@
 #include "correlator.hpp"
 
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -18,8 +17,9 @@ void CorrelationSums::resize(int block_count) {
 namespace {
 
 constexpr std::size_t lanes = kernels::lanes;
-// Spheres summed together: a tile's rings (a few tens of kB at the paper's shape) stay in the
-// first- and second-level caches while every lag of the batch passes over them.
+// Spheres summed together: a tile's lines of every column the batch reads (some 300 kB at the
+// paper's shape) stay in the second-level cache while the lag groups pass over it, 16 spheres at a
+// time (correlator_kernels.cpp). 64 and 1024 were slower at N = 500 and 32000.
 constexpr std::size_t tile = 256;
 
 // Floats from one column to the next: whole lanes (64 bytes), and an odd number of them. With an
@@ -145,6 +145,11 @@ void Correlator::add(const std::vector<Vec3>& velocity, const std::vector<Vec3>&
 // Every pair whose newer sample is in the batch, lag by lag: level 0 pairs (s, s − j) for j < points;
 // level l > 0, at each sample s of the batch on its grid (n = s / m^l), the lags j m^l for
 // j = points/m .. points − 1 whose older window starts at or after the first sample (n ≥ j + 1).
+void Correlator::add_lag(const LagTerms& lag, const kernels::LagRun& run) {
+    lags_.push_back(lag);
+    runs_.push_back(run);
+}
+
 void Correlator::sum_batch() {
     const std::int64_t first = summed_, end = samples_;
     summed_ = samples_;
@@ -152,6 +157,7 @@ void Correlator::sum_batch() {
     const int p = shape_.points, m = shape_.averaging;
     terms_.clear();
     lags_.clear();
+    runs_.clear();
     // The level-0 columns of every sample the batch reaches back to, looked up once.
     const std::int64_t oldest = std::max<std::int64_t>(0, first - (p - 1));
     columns_.clear();
@@ -159,7 +165,8 @@ void Correlator::sum_batch() {
     for (int j = 0; j < p; ++j) {
         const std::int64_t from = std::max<std::int64_t>(first, j);
         if (from < end)
-            lags_.push_back({j, false, 1.0, static_cast<std::size_t>(from - oldest), static_cast<std::size_t>(end - from)});
+            add_lag({j, false, 1.0}, {static_cast<std::size_t>(from - oldest), static_cast<std::size_t>(end - from),
+                                      static_cast<std::size_t>(j)});
     }
     for (int l = 1; l < shape_.levels; ++l) {
         const std::int64_t w = levels_[l].scale;
@@ -176,17 +183,14 @@ void Correlator::sum_batch() {
             for (std::int64_t s = std::max(on_grid, (j + 1) * w); s < end; s += w)
                 terms_.insert(terms_.end(), {d(s), d(s - w), d(s - j * w), d(s - (j + 1) * w)});
             if (terms_.size() / 4 > begin)
-                lags_.push_back({levels_[l].first_lag + j - p / m, true, 1.0 / (window * window), begin,
-                                 terms_.size() / 4 - begin});
+                add_lag({levels_[l].first_lag + j - p / m, true, 1.0 / (window * window)},
+                        {begin, terms_.size() / 4 - begin, 0});
         }
     }
     const std::size_t lag_count = sums_.lags();
     const std::size_t block_start = static_cast<std::size_t>(batch_block_) * lag_count;
-    runs_.clear();
-    for (const LagTerms& lag : lags_) {
-        sums_.origins[block_start + lag.index] += static_cast<std::int64_t>(lag.count);
-        runs_.push_back({lag.first, lag.count, static_cast<std::size_t>(lag.index)});  // level 0: index = lag
-    }
+    for (std::size_t k = 0; k < lags_.size(); ++k)
+        sums_.origins[block_start + lags_[k].index] += static_cast<std::int64_t>(runs_[k].count);
     // Tile by tile, in groups of lags of one kind (the level-0 lags come first); each tile's sums
     // are added in tile order.
     const kernels::Kernels& sum = kernels::correlator_kernels();

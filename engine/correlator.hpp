@@ -138,15 +138,17 @@ private:
         int index;          // into lag_steps
         bool windowed;      // level > 0
         double scale;       // multiplies the vacf sums: 1/(W δ)² for the window displacements
-        std::size_t first, count;  // level 0: the batch's first sample in columns_; above, the first term
     };
     // Where three columns start (each `stride_` floats): level 0, two per sample the batch reaches,
     // from the oldest (its Δu, its D); above, four per term (D at s, s - W, s - jW, s - (j + 1)W).
     std::vector<const float*> columns_;
     std::vector<const float*> terms_;
     std::vector<const float*> grid_;  // one level's D columns, on its grid
+    // Every lag the batch adds to, level 0 first: what it is, and its pairs as the kernels read them
+    // (level 0: from the batch's first sample in columns_, `lag` back; above: from its first term).
     std::vector<LagTerms> lags_;
-    std::vector<kernels::LagRun> runs_;  // lags_ as the kernels read them
+    std::vector<kernels::LagRun> runs_;
+    void add_lag(const LagTerms& lag, const kernels::LagRun& run);
     std::vector<double> tile_sums_;      // 12 per lag: one tile's sums
 };
 

@@ -88,6 +88,12 @@ void sum_runs(const LagRun* runs, std::size_t run_count, std::size_t begin, std:
 
 void sum_sampled(const float* const* now, const LagRun* runs, std::size_t run_count, std::size_t stride,
                  std::size_t begin, std::size_t end, double* out) {
+    // The samples the runs read, for the prefetch: from the oldest older one to the newest.
+    std::size_t oldest = runs[0].first - runs[0].lag, newest = runs[0].first + runs[0].count;
+    for (std::size_t k = 1; k < run_count; ++k) {
+        oldest = runs[k].first - runs[k].lag < oldest ? runs[k].first - runs[k].lag : oldest;
+        newest = runs[k].first + runs[k].count > newest ? runs[k].first + runs[k].count : newest;
+    }
     sum_runs(runs, run_count, begin, end, out, [=](Lanes(&sum)[12], std::size_t t, std::size_t lag, std::size_t i) {
         const float* const u = now[2 * t];
         const float* const d = now[2 * t + 1];
@@ -101,12 +107,6 @@ void sum_sampled(const float* const* now, const LagRun* runs, std::size_t run_co
         }
         add_term(sum, a, b, dd);
     }, [=](std::size_t i) {
-        // The samples the runs read: from the oldest older one to the newest.
-        std::size_t oldest = runs[0].first - runs[0].lag, newest = runs[0].first + runs[0].count;
-        for (std::size_t k = 1; k < run_count; ++k) {
-            oldest = runs[k].first - runs[k].lag < oldest ? runs[k].first - runs[k].lag : oldest;
-            newest = runs[k].first + runs[k].count > newest ? runs[k].first + runs[k].count : newest;
-        }
         for (std::size_t t = oldest; t < newest; ++t)
             for (int c = 0; c < 3; ++c) {
                 __builtin_prefetch(now[2 * t] + c * stride + i);
