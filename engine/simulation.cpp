@@ -963,9 +963,22 @@ void Simulation::observe_at(double t, const Vec3* reference, float* const veloci
                             float* const displacement[3]) const {
     const double local = t - time_origin_;
     const double L = boundary_.box_length;
-    for (int i = 0; i < size(); ++i) {
+    // In id order, so that the six columns and the reference are written and read in sequence;
+    // the spheres' records, scattered by the renumbering, are asked for `ahead` ids early. In
+    // memory order the columns took scattered writes instead, six lines a sphere against three
+    // reads here: at N = 32000, φ = 0.5 elastic with the paper's sampling, this pass went from 7.6
+    // to 5.3 % of the run's samples (perf) and the run from 7.7 to 6.6 s, with the same bits.
+    constexpr int ahead = 16;
+    const int n = size();
+    for (int id = 0; id < n; ++id) {
+        if (id + ahead < n) {
+            const int later = index_of_[id + ahead];
+            __builtin_prefetch(&particles_[later]);
+            __builtin_prefetch(&images_[later]);
+            __builtin_prefetch(&affine_free_x_[later]);
+        }
+        const int i = index_of_[id];
         const Particle& p = particles_[i];
-        const int id = identity_[i];
         const Vec3 r = position_of(i, local);
         const Vec3 d = {affine_free_x_[i] + fluctuating_x_integral(p, p.time, local), r.y + images_[i][1] * L,
                         r.z + images_[i][2] * L};

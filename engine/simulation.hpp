@@ -144,7 +144,7 @@ public:
     Vec3 affine_free_position_at(int id, double t) const;
     // Both at time t for every sphere, as floats in columns indexed by id (the correlator's sample):
     // velocity[a][id] = Δu_a, displacement[a][id] = affine-free a less reference[id][a], the
-    // difference taken in double. One pass in memory order: the same values as the calls above.
+    // difference taken in double. One pass in id order: the same values as the calls above.
     void observe_at(double t, const Vec3* reference, float* const velocity[3], float* const displacement[3]) const;
     double kinetic_energy_at(double t) const;             // ½ Σ |Δu|²
     Vec3 momentum() const;                                // Σ v (lab frame)
