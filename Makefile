@@ -215,10 +215,6 @@ $(SHEARED:%=$(P)/tables/fit-exp-%.tsv): $(P)/tables/fit-exp-%.tsv: $(P)/tables/v
 $(SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model power --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-power-$*.tsv
 
-# The same tail fitted by an exponential, so that the two models compare on the same points.
-$(SHEARED:%=$(P)/tables/fit-exptail-%.tsv): $(P)/tables/fit-exptail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
-	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model exp --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-exptail-$*.tsv
-
 $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv): $(P)/tables/fit-tail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(PRESET_ELASTIC_TAIL) -o tables/fit-tail-$*.tsv
 
@@ -238,7 +234,7 @@ $(P)/tables/cost_error.tsv: $(P)/ladders.tsv $(P)/tables/summary.tsv $(P)/tables
 	$(PYTHON) study/cost_error.py $(P)
 
 RUN_TABLES := $(foreach kind,vacf msd q6,$(ANALYSED:%=$(P)/tables/$(kind)-%.tsv))
-FIT_TABLES := $(foreach kind,exp power exptail,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
+FIT_TABLES := $(foreach kind,exp power,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
 STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/tables/stability-runs.tsv)
 # Every table the figures and the report read; the hash manifest lists exactly these.
@@ -252,6 +248,8 @@ FIGURE_TABLES_fig3a = $(PRESET_FIGURE_fig3a:%=$(P)/tables/vacf-%.tsv) $(PRESET_F
 FIGURE_TABLES_fig3b = $(PRESET_FIGURE_fig3b:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3b:%=$(P)/tables/fit-exp-%.tsv)
 FIGURE_TABLES_fig4 = $(PRESET_FIGURE_fig4:%=$(P)/tables/msd-%.tsv)
 FIGURE_TABLES_components = $(PRESET_FIGURE_components:%=$(P)/tables/vacf-%.tsv)
+# The local exponent of psi, at rest and sheared side by side.
+FIGURE_TABLES_exponents = $(PRESET_FIGURE_exponents:%=$(P)/tables/vacf-%.tsv)
 # The disordered against the FCC start: drawn as Fig. 3a is.
 FIGURE_TABLES_starts = $(PRESET_FIGURE_starts:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_starts:%=$(P)/tables/fit-tail-%.tsv)
 FIGURE_SCRIPT_starts = fig3a

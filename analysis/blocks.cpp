@@ -63,6 +63,13 @@ Estimate Jackknife::estimate(const std::function<double(const std::vector<double
     return {all, std::sqrt(var * (n - 1) / n)};
 }
 
+std::vector<double> Jackknife::replicates(const std::function<double(const std::vector<double>&)>& f) const {
+    std::vector<double> out;
+    out.reserve(partial_.size());
+    for (const auto& partial : partial_) out.push_back(f(partial));
+    return out;
+}
+
 std::vector<std::size_t> complete_lags(const PooledBlocks& pooled) {
     std::vector<std::size_t> out;
     for (std::size_t k = 0; k < pooled.lags(); ++k) {

@@ -39,6 +39,10 @@ public:
     explicit Jackknife(const PooledBlocks& pooled);
     // f maps per-lag means to one number: f(all blocks) with its jackknife standard error.
     Estimate estimate(const std::function<double(const std::vector<double>&)>& f) const;
+    // f of each leave-one-out set (empty with fewer than two blocks): the replicates a later step
+    // (a fit) refits to get its own jackknife error.
+    std::vector<double> replicates(const std::function<double(const std::vector<double>&)>& f) const;
+    int count() const { return static_cast<int>(partial_.size()); }
 
 private:
     std::vector<double> all_;

@@ -1,6 +1,7 @@
 #include "fit.hpp"
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_multifit_nlinear.h>
 
 #include <cmath>
@@ -139,6 +140,76 @@ FitResult fit_model(const std::string& model, const std::vector<double>& t, cons
     out.t_min = d.t.front();
     out.t_max = d.t.back();
     return out;
+}
+
+double student_t_975(int dof) { return dof > 0 ? gsl_cdf_tdist_Pinv(0.975, dof) : std::nan(""); }
+
+DataErrors jackknife_errors(const FitResult& full, const std::vector<double>& t,
+                            const std::vector<std::vector<double>>& replicates, const std::vector<double>& sigma) {
+    DataErrors out;
+    const std::size_t p = full.values.size(), b = replicates.size();
+    out.degrees_of_freedom = static_cast<int>(b) - 1;
+    std::vector<std::vector<double>> values(p);
+    for (const auto& y : replicates) {
+        const FitResult f = fit_model(full.model, t, y, sigma, full.t_min, full.t_max);
+        for (std::size_t k = 0; k < p; ++k) values[k].push_back(f.values[k]);
+    }
+    const double quantile = student_t_975(out.degrees_of_freedom);
+    for (std::size_t k = 0; k < p; ++k) {
+        double mean = 0.0, spread = 0.0;
+        for (const double v : values[k]) mean += v / static_cast<double>(b);
+        for (const double v : values[k]) spread += (v - mean) * (v - mean);
+        const double error = b >= 2 ? std::sqrt(spread * static_cast<double>(b - 1) / static_cast<double>(b)) : std::nan("");
+        out.errors.push_back(error);
+        out.low.push_back(full.values[k] - quantile * error);
+        out.high.push_back(full.values[k] + quantile * error);
+    }
+    return out;
+}
+
+std::vector<double> window_systematic(const FitResult& full, const std::vector<double>& t, const std::vector<double>& y,
+                                      const std::vector<double>& sigma) {
+    std::vector<double> largest(full.values.size(), 0.0);
+    const double step = std::sqrt(2.0);
+    const std::pair<double, double> moved[] = {{full.t_min * step, full.t_max}, {full.t_min / step, full.t_max},
+                                               {full.t_min, full.t_max * step}, {full.t_min, full.t_max / step}};
+    for (const auto& [from, to] : moved) {
+        FitResult f;
+        try {
+            f = fit_model(full.model, t, y, sigma, from, to);
+        } catch (const InputError&) {
+            continue;  // too few points left in that window
+        }
+        for (std::size_t k = 0; k < largest.size(); ++k)
+            if (std::isfinite(f.values[k])) largest[k] = std::max(largest[k], std::fabs(f.values[k] - full.values[k]));
+    }
+    return largest;
+}
+
+PowerLawRange flat_range(const std::vector<double>& t, const std::vector<double>& exponent,
+                         const std::vector<double>& exponent_err, double alpha, int dof, double t_min, double t_max) {
+    const double quantile = student_t_975(std::max(dof, 1));
+    PowerLawRange best;
+    double from = -1.0, to = -1.0;
+    auto close = [&] {
+        if (from > 0 && (!best.found || to / from > best.to / best.from) && std::log10(to / from) >= 0.5)
+            best = {true, from, to};
+        from = to = -1.0;
+    };
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        if (t[i] < t_min || t[i] > t_max) continue;
+        const double band = quantile * exponent_err[i];
+        const bool flat = std::isfinite(exponent[i]) && std::isfinite(band) && band <= 0.5 &&
+                          std::fabs(exponent[i] - alpha) <= band;
+        if (flat) {
+            if (from < 0) from = t[i];
+            to = t[i];
+        } else {
+            close();
+        }
+    }
+    close();
+    return best;
 }
 
 std::pair<double, double> significant_window(const std::vector<double>& t, const std::vector<double>& y,

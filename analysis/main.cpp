@@ -2,6 +2,7 @@
 // file, none given twice) and every output path too (never an input, a device, a link or a
 // directory); each output is locked while it is made and appears whole or not at all.
 // Exit statuses: 0 ok, 1 internal error, 2 bad input, 4 write failed, 5 output busy.
+#include <algorithm>
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -110,8 +111,25 @@ void run_fit(const Options& o) {
         std::tie(t1, t2) = parse_window(o.fit_window);
     }
     const analysis::FitResult f = analysis::fit_model(o.fit_model, x, y, sigma, t1, t2);
+    analysis::FitErrors errors;
+    // The column's jackknife replicates (edstat vacf writes psi_jk1, psi_jk2, ...), refitted alike.
+    std::vector<std::vector<double>> replicates;
+    auto has = [&](const std::string& name) {
+        return std::find(input.columns.begin(), input.columns.end(), name) != input.columns.end();
+    };
+    for (int b = 1; has(o.fit_column + "_jk" + std::to_string(b)); ++b) {
+        replicates.push_back(input.column(o.fit_column + "_jk" + std::to_string(b)));
+        if (o.fit_abs)
+            for (double& value : replicates.back()) value = std::fabs(value);
+    }
+    if (replicates.size() >= 2) errors.data = analysis::jackknife_errors(f, x, replicates, sigma);
+    errors.systematic = analysis::window_systematic(f, x, y, sigma);
+    if (o.fit_model == "power" && has(o.fit_column + "_exponent") && has(o.fit_column + "_exponent_err"))
+        errors.range = analysis::flat_range(x, input.column(o.fit_column + "_exponent"),
+                                            input.column(o.fit_column + "_exponent_err"), f.values[1],
+                                            errors.data.degrees_of_freedom, f.t_min, f.t_max);
     const std::string column = o.fit_abs ? "|" + o.fit_column + "|" : o.fit_column;
-    analysis::write_table(o.output, analysis::fit_table(f, o.command, o.fit_input, column));
+    analysis::write_table(o.output, analysis::fit_table(f, errors, o.command, o.fit_input, column));
 }
 
 void run_q6(const Options& o) {

@@ -67,11 +67,14 @@ Table vacf_table(const std::vector<RunData>& runs, const std::string& command) {
         start_table(runs, command, true,
                     "psi_ab(t) = <du_a(t0+t) du_b(t0)> / <du_a(t0) du_b(t0)>, du the velocity less the mean flow; "
                     "psi isotropic (trace), psi_xz the x-z average; corr = trace / 3, unnormalised");
+    table.notes.push_back("psi_exponent = -d ln|psi| / d ln t from the lags either side; psi_jk<b>: psi with block b "
+                          "left out (the jackknife replicates a fit refits for its errors)");
     const Jackknife jackknife(pooled);
-    for (const char* name : {"psi", "psi_xx", "psi_yy", "psi_zz", "psi_xy", "psi_xz", "corr"}) {
+    for (const char* name : {"psi", "psi_xx", "psi_yy", "psi_zz", "psi_xy", "psi_xz", "corr", "psi_exponent"}) {
         table.columns.push_back({name, std::string(name) == "corr" ? "d^2/tau^2" : "1"});
         table.columns.push_back({std::string(name) + "_err", std::string(name) == "corr" ? "d^2/tau^2" : "1"});
     }
+    for (int b = 1; b <= jackknife.count(); ++b) table.columns.push_back({"psi_jk" + std::to_string(b), "1"});
     // Components of the 3×3 correlation: xx = 0, xy = 1, yy = 4, zz = 8.
     auto ratio = [](std::size_t lag, std::vector<int> comps) {
         return [lag, comps](const std::vector<double>& m) {
@@ -83,7 +86,9 @@ Table vacf_table(const std::vector<RunData>& runs, const std::string& command) {
             return now / start;
         };
     };
-    for (const std::size_t k : complete_lags(pooled)) {
+    const std::vector<std::size_t> lags = complete_lags(pooled);
+    for (std::size_t at = 0; at < lags.size(); ++at) {
+        const std::size_t k = lags[at];
         std::vector<double> row = {pooled.lag[k], pooled.lag[k] * scale};
         const std::vector<std::vector<int>> sets = {{0, 4, 8}, {0}, {4}, {8}, {1}, {0, 8}};
         for (const auto& set : sets) {
@@ -94,6 +99,22 @@ Table vacf_table(const std::vector<RunData>& runs, const std::string& command) {
             return (m[9 * k] + m[9 * k + 4] + m[9 * k + 8]) / 3.0;
         });
         row.insert(row.end(), {raw.value, raw.error});
+        // The local exponent over the neighbouring lags (one-sided at the ends; none at t = 0).
+        const std::size_t before = at > 0 && pooled.lag[lags[at - 1]] > 0 ? lags[at - 1] : k;
+        const std::size_t after = at + 1 < lags.size() ? lags[at + 1] : k;
+        if (before != after && pooled.lag[before] > 0) {
+            auto exponent = [&](const std::vector<double>& m) {
+                const double at_before = ratio(before, {0, 4, 8})(m), at_after = ratio(after, {0, 4, 8})(m);
+                return -(std::log(std::fabs(at_after)) - std::log(std::fabs(at_before))) /
+                       (std::log(pooled.lag[after]) - std::log(pooled.lag[before]));
+            };
+            const Estimate e = jackknife.estimate(exponent);
+            row.insert(row.end(), {e.value, e.error});
+        } else {
+            row.insert(row.end(), {std::nan(""), std::nan("")});
+        }
+        const std::vector<double> replicates = jackknife.replicates(ratio(k, {0, 4, 8}));
+        row.insert(row.end(), replicates.begin(), replicates.end());
         table.rows.push_back(row);
     }
     return table;
@@ -261,33 +282,59 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
 
 namespace analysis {
 
-Table fit_table(const FitResult& fit, const std::string& command, const std::string& input, const std::string& column) {
+Table fit_table(const FitResult& fit, const FitErrors& errors, const std::string& command, const std::string& input,
+                const std::string& column) {
     Table table;
     const std::string formula = fit.model == "power" ? "A t^(-alpha)"
                               : fit.model == "exp"   ? "A exp(-t/tau)"
                                                      : "A exp(-(t/tau)^beta)";
+    const bool from_data = errors.data.degrees_of_freedom >= 1;
     table.notes = {command, "input: " + std::filesystem::path(input).filename().string() + ", column " + column,
-                   "model: " + column + " = " + formula + ", weights 1/err^2, errors from (J^T W J)^-1",
+                   "model: " + column + " = " + formula + ", weights 1/err^2",
                    "window: " + format_number(fit.t_min) + " .. " + format_number(fit.t_max) + ", " +
-                       std::to_string(fit.points) + " points"};
+                       std::to_string(fit.points) + " points",
+                   from_data ? "errors (_err) from the data: the fit repeated on the " +
+                                   std::to_string(errors.data.degrees_of_freedom + 1) +
+                                   " jackknife replicates of the column; _lo .. _hi the 95 % interval (Student t, " +
+                                   std::to_string(errors.data.degrees_of_freedom) + " degrees of freedom)"
+                             : "errors (_err) from the model, (J^T W J)^-1: the table has no replicates of the column, "
+                               "so no interval from the data (_lo, _hi are nan)",
+                   "_syst: the largest change when either window end moves by a factor sqrt(2); _model_err: "
+                   "(J^T W J)^-1, which treats the lags as independent"};
+    const auto error_of = [&](std::size_t k) { return from_data ? errors.data.errors[k] : fit.errors[k]; };
     if (fit.model == "power") {
-        const double alpha = fit.values[1], error = fit.errors[1];
-        table.notes.push_back("alpha = " + format_number(alpha) + " +- " + format_number(error) + ", 95 % interval " +
-                              format_number(alpha - 1.96 * error) + " .. " + format_number(alpha + 1.96 * error));
-        std::string distances = "standard errors from alpha to 3/2, 5/2, 7/2, 15/4:";
+        const double alpha = fit.values[1], error = error_of(1);
+        table.notes.push_back("alpha = " + format_number(alpha) + " +- " + format_number(error) +
+                              (from_data ? ", 95 % interval " + format_number(errors.data.low[1]) + " .. " +
+                                               format_number(errors.data.high[1])
+                                         : std::string()) +
+                              ", window systematic " + format_number(errors.systematic[1]));
+        table.notes.push_back(errors.range.found ? "power-law range: the local exponent is flat within its band from " +
+                                                       format_number(errors.range.from) + " to " +
+                                                       format_number(errors.range.to)
+                                                 : "no power-law range: the local exponent is not flat within its band "
+                                                   "over half a decade of the window (or the table has no exponent)");
+        std::string distances = "errors from alpha to 3/2, 5/2, 7/2, 15/4:";
         for (const double candidate : {1.5, 2.5, 3.5, 3.75})
             distances += " " + format_number(std::round((alpha - candidate) / error * 100.0) / 100.0);
         table.notes.push_back(distances);
     }
     table.columns.push_back({"model", ""});
-    for (std::size_t k = 0; k < fit.names.size(); ++k) {
-        table.columns.push_back({fit.names[k], ""});
-        table.columns.push_back({fit.names[k] + "_err", ""});
-    }
-    for (const char* name : {"chi2_per_dof", "aic", "points", "t_min", "t_max"}) table.columns.push_back({name, ""});
+    for (std::size_t k = 0; k < fit.names.size(); ++k)
+        for (const char* suffix : {"", "_err", "_lo", "_hi", "_syst", "_model_err"})
+            table.columns.push_back({fit.names[k] + suffix, ""});
+    for (const char* name : {"chi2_per_dof", "replicates", "power_law", "flat_from", "flat_to", "points", "t_min", "t_max"})
+        table.columns.push_back({name, ""});
     std::vector<double> row;
-    for (std::size_t k = 0; k < fit.names.size(); ++k) row.insert(row.end(), {fit.values[k], fit.errors[k]});
-    row.insert(row.end(), {fit.chi2_per_dof(), fit.aic(), static_cast<double>(fit.points), fit.t_min, fit.t_max});
+    const double nan = std::nan("");
+    for (std::size_t k = 0; k < fit.names.size(); ++k)
+        row.insert(row.end(), {fit.values[k], error_of(k), from_data ? errors.data.low[k] : nan,
+                               from_data ? errors.data.high[k] : nan, errors.systematic[k], fit.errors[k]});
+    const bool power = fit.model == "power";
+    row.insert(row.end(), {fit.chi2_per_dof(), from_data ? errors.data.degrees_of_freedom + 1.0 : 0.0,
+                           power ? (errors.range.found ? 1.0 : 0.0) : nan, power && errors.range.found ? errors.range.from : nan,
+                           power && errors.range.found ? errors.range.to : nan, static_cast<double>(fit.points), fit.t_min,
+                           fit.t_max});
     table.rows.push_back(row);
     table.row_labels.push_back(fit.model);
     return table;

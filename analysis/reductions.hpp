@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "fit.hpp"
 #include "run_data.hpp"
 #include "table.hpp"
 
@@ -25,10 +26,11 @@ inline constexpr double crystallised_q6 = 0.2;
 // D = (1/6) d⟨|Δr|²⟩/dt, least squares over the lags in [t_max/10, t_max] with data in every block.
 double diffusion_coefficient(const RunData& run);
 
-// The result of a fit as a one-row table; for a power law the header also says how many standard
-// errors the exponent lies from each of the candidate exponents 3/2, 5/2, 7/2 and 15/4.
-struct FitResult;
-Table fit_table(const FitResult& fit, const std::string& command, const std::string& input, const std::string& column);
+// The result of a fit as a one-row table, with its errors from the data where the input had
+// replicates (fit.hpp); for a power law the header also says whether the local exponent shows a
+// power-law range and how many errors the exponent lies from 3/2, 5/2, 7/2 and 15/4.
+Table fit_table(const FitResult& fit, const FitErrors& errors, const std::string& command, const std::string& input,
+                const std::string& column);
 
 // Planar q6 in the vorticity (x–z) and shear (x–y) planes over all slabs of thickness 1 d and all
 // snapshots of the runs, with the noise floor 1/√bonds; the header adds the global Q6 and the

@@ -48,7 +48,6 @@ class Study:
         self.q6 = {r: {row['plane']: row for row in Table(tables / f'q6-{r}.tsv').records()} for r in self.runs}
         self.fit_exp = {r: Table(tables / f'fit-exp-{r}.tsv') for r in self.sheared}
         self.fit_power = {r: Table(tables / f'fit-power-{r}.tsv') for r in self.sheared}
-        self.fit_exp_tail = {r: Table(tables / f'fit-exptail-{r}.tsv') for r in self.sheared}
         self.fit_tail = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.elastic}
         self.configs = {r: tomllib.loads((self.dir / 'configs' / f'{r}.toml').read_text()) for r in self.runs}
 
@@ -150,16 +149,28 @@ class Study:
         return markdown_table(['run', '$T$', '$T/\\dot\\gamma^2$', '$Z$', '$Z_{CS}$', '$P_{xy}$', 'coll. rate',
                                '$D$', '$Q_6$', 'crystal', 'overlaps'], rows)
 
+    @staticmethod
+    def interval(fit, name):
+        """The 95 % interval from the data widened by the window systematic, as text and as bounds."""
+        low = fit.first(f'{name}_lo') - fit.first(f'{name}_syst')
+        high = fit.first(f'{name}_hi') + fit.first(f'{name}_syst')
+        return f'{number(low)} .. {number(high)}', low, high
+
+    @staticmethod
+    def power_law_range(fit):
+        if fit.first('power_law') == 1:
+            return f"{number(fit.first('flat_from'))} .. {number(fit.first('flat_to'))}"
+        return 'none'
+
     def table_fits(self):
         rows = []
         for r in self.sheared:
             e, p = self.fit_exp[r], self.fit_power[r]
-            rows.append([r, with_error(e.first('tau'), e.first('tau_err')), number(e.first('chi2_per_dof')),
-                         with_error(p.first('alpha'), p.first('alpha_err')), number(p.first('chi2_per_dof')),
-                         f"{number(e.first('t_min'))} .. {number(e.first('t_max'))}",
-                         'exp' if e.first('aic') < p.first('aic') else 'power'])
-        return markdown_table(['run', '$\\tau$ (strain)', '$\\chi^2$/dof', '$\\alpha$', '$\\chi^2$/dof',
-                               'window ($\\dot\\gamma t$)', 'lower AIC'], rows)
+            rows.append([r, with_error(e.first('tau'), e.first('tau_err')), self.interval(e, 'tau')[0],
+                         with_error(p.first('alpha'), p.first('alpha_err')), self.interval(p, 'alpha')[0],
+                         self.power_law_range(p), f"{number(e.first('t_min'))} .. {number(e.first('t_max'))}"])
+        return markdown_table(['run', '$\\tau$ (strain)', '95 % + syst.', '$\\alpha$', '95 % + syst.',
+                               'power-law range', 'window ($\\dot\\gamma t$)'], rows)
 
     def table_tails(self):
         rows = []
@@ -167,11 +178,11 @@ class Study:
             f = self.fit_tail[r]
             alpha, err = f.first('alpha'), f.first('alpha_err')
             s = self.summary[r]
-            rows.append([r, with_error(alpha, err), number((alpha - 1.5) / err, 2), number(f.first('chi2_per_dof')),
+            rows.append([r, with_error(alpha, err), self.interval(f, 'alpha')[0], self.power_law_range(f),
                          f"{number(f.first('t_min'))} .. {number(f.first('t_max'))}",
                          number(sound_crossing_time(s['phi'], s['N']), 2)])
-        return markdown_table(['run', '$\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$', '$(\\alpha - 3/2)/\\sigma$',
-                               '$\\chi^2$/dof', 'window ($t/\\tau$)', '$L/c$ ($\\tau$)'], rows)
+        return markdown_table(['run', '$\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$', '95 % + syst.',
+                               'power-law range', 'window ($t/\\tau$)', '$L/c$ ($\\tau$)'], rows)
 
     def table_q6(self):
         rows = []
@@ -187,11 +198,22 @@ class Study:
         """One row per claim of the paper: the measured value at each phi, a verdict, the rule."""
         rows = []
 
-        def claim(text, runs, measure, test, rule):
-            # measure(run) -> text shown for that phi; test(run) -> True where the claim holds
+        def claim(text, runs, measure, test, rule, untestable=lambda r: None):
+            # measure(run) -> text shown for that phi; test(run) -> True where the claim holds;
+            # untestable(run) -> the reason the data cannot judge it there, or None
             shown = '; '.join(f'{phi_text(self.summary[r])}: {measure(r)}' for r in runs)
-            failing = [phi_text(self.summary[r]) for r in runs if not test(r)]
-            verdict = 'matches' if not failing else f"differs at $\\phi$ = {', '.join(failing)}"
+            reasons = {r: untestable(r) for r in runs}
+            judged = [r for r in runs if reasons[r] is None]
+            failing = [phi_text(self.summary[r]) for r in judged if not test(r)]
+            if not judged:
+                verdict = 'untestable here: ' + '; '.join(sorted(set(reasons.values())))
+            elif failing:
+                verdict = f"differs at $\\phi$ = {', '.join(failing)}"
+            else:
+                verdict = 'supported'
+            if judged and len(judged) < len(runs):
+                verdict += ' (untestable at $\\phi$ = ' + ', '.join(phi_text(self.summary[r]) for r in runs
+                                                               if reasons[r] is not None) + ')'
             rows.append([text, shown, verdict, rule])
 
         def phi_of(r):
@@ -216,23 +238,32 @@ class Study:
             claim('elastic: the negative peak comes earlier as $\\phi$ grows', dense,
                   lambda r: f'$t = {number(self.negative_region(r)[3])}$', lambda r: earlier[r],
                   'time of the most negative $\\psi$ falls with $\\phi$')
+        def no_power_law(fit):
+            return None if fit.first('power_law') == 1 else 'no power-law range in the window'
+
         if self.elastic:
             claim('elastic: $|\\psi| \\propto t^{-3/2}$ at long times', self.elastic,
-                  lambda r: f"$\\alpha$ = {with_error(self.fit_tail[r].first('alpha'), self.fit_tail[r].first('alpha_err'))}",
-                  lambda r: abs(self.fit_tail[r].first('alpha') - 1.5) < 2 * self.fit_tail[r].first('alpha_err'),
-                  '$|\\alpha - 3/2| < 2\\sigma$, fit of $|\\psi|$ on the tail window')
+                  lambda r: f"$\\alpha$ in {self.interval(self.fit_tail[r], 'alpha')[0]}",
+                  lambda r: self.interval(self.fit_tail[r], 'alpha')[1] <= 1.5 <= self.interval(self.fit_tail[r], 'alpha')[2],
+                  '3/2 inside the 95 % interval of $\\alpha$ (jackknife refits, Student $t$) widened by the window '
+                  'systematic, where the local exponent is flat over half a decade',
+                  lambda r: no_power_law(self.fit_tail[r]))
         if self.sheared:
             claim('sheared: $\\psi$ shows no negative region', self.sheared,
                   lambda r: f'min $\\psi$ = {with_error(*self.negative_region(r)[1:3])}',
                   lambda r: first_negative(r) is None, 'no negative region: not ' + self.NEGATIVE_RULE)
             claim('sheared: $\\psi$ decays faster than $t^{-3/2}$', self.sheared,
-                  lambda r: f"$\\alpha$ = {with_error(self.fit_power[r].first('alpha'), self.fit_power[r].first('alpha_err'))}",
-                  lambda r: self.fit_power[r].first('alpha') - 1.5 > 2 * self.fit_power[r].first('alpha_err'),
-                  'power fit of the tail: $\\alpha > 3/2 + 2\\sigma$')
+                  lambda r: f"$\\alpha$ in {self.interval(self.fit_power[r], 'alpha')[0]}",
+                  lambda r: self.interval(self.fit_power[r], 'alpha')[1] > 1.5,
+                  'the 95 % interval of $\\alpha$ widened by the window systematic lies above 3/2, where the '
+                  'local exponent is flat over half a decade',
+                  lambda r: no_power_law(self.fit_power[r]))
             claim('sheared: the tail is closer to exponential than to a power law', self.sheared,
-                  lambda r: f"$\\Delta$AIC = {number(self.fit_power[r].first('aic') - self.fit_exp_tail[r].first('aic'), 2)}",
-                  lambda r: self.fit_exp_tail[r].first('aic') < self.fit_power[r].first('aic'),
-                  'AIC(power) $-$ AIC(exp) $> 0$, both fitted on the tail window')
+                  lambda r: 'power-law range ' + self.power_law_range(self.fit_power[r]),
+                  lambda r: False,
+                  'needs a model comparison valid on lag-correlated data; AIC is not, and a correlated '
+                  '$\\chi^2$ needs more blocks than lags in the window',
+                  lambda r: 'no valid model comparison with these blocks')
 
             def strains(r):
                 return {c: self.decay_strain(r, f'psi_{c}') for c in ('xx', 'yy', 'zz')}

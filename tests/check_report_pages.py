@@ -12,6 +12,7 @@ import sys
 FIGURES = [
     ('Fig. 3a: elastic spheres at equilibrium', 'Fig. 3a.'),
     ('Fig. 3b: sheared inelastic spheres', 'Fig. 3b.'),
+    ('The local exponent of ψ', 'Local exponents.'),
     ('The three components of ψ under shear', 'The components.'),
     ('Fig. 4: mean squared displacement under shear', 'Fig. 4.'),
 ]

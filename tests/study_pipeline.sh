@@ -57,7 +57,7 @@ incremental)
   changed=$(join -j1 <(awk '{print $1, $2}' "$work/before") <(awk '{print $1, $2}' "$work/after") | awk '$2 != $3 {print $1}')
   expected=$(printf '%s\n' ./configs/sheared-050.toml ./runs/sheared-050.h5 \
     ./tables/vacf-sheared-050.tsv ./tables/msd-sheared-050.tsv ./tables/q6-sheared-050.tsv \
-    ./tables/fit-exp-sheared-050.tsv ./tables/fit-power-sheared-050.tsv ./tables/fit-exptail-sheared-050.tsv \
+    ./tables/fit-exp-sheared-050.tsv ./tables/fit-power-sheared-050.tsv \
     ./tables/summary.tsv ./tables/timing.tsv \
     ./figures/fig3b.pdf ./figures/fig3b.png ./figures/fig4.pdf ./figures/fig4.png \
     ./figures/components.pdf ./figures/components.png ./report.filled.md ./report.pdf | sort)

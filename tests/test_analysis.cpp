@@ -1,6 +1,8 @@
 // The analysis: jackknife errors on synthetic blocks with known variance, pooling of seeds, and
 // the vacf table of a real run (ψ(0) = 1, isotropy at rest).
 #include <gtest/gtest.h>
+
+#include <cstdio>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
@@ -223,42 +225,83 @@ INSTANTIATE_TEST_SUITE_P(Models, FitCoverage,
                                            std::tuple{std::string("exp"), std::vector<double>{1.0, 0.7}, 1},
                                            std::tuple{std::string("stretched"), std::vector<double>{1.0, 0.7, 0.8}, 2}));
 
-TEST(Fit, AkaikeWeighsTheFitAgainstTheParameterCountOnNoisyData) {
-    // 400 noisy copies (5 % relative noise, the errors the fit is given) of an exponential decay
-    // and of a power law, 30 points over t = 0.2 .. 4.
+// The errors the report quotes, on data like the correlator's: every block's ψ carries noise that
+// is strongly correlated from lag to lag (neighbouring multiple-tau lags share their samples; here
+// AR(1) with ρ = 0.95 from one lag to the next), ten blocks are pooled, and the fit is weighted by
+// the pooled per-lag errors, as edstat vacf and edstat fit do. On 400 such sets with a known
+// exponent the jackknife refit's 95 % interval (Student t, 9 degrees of freedom) must cover the
+// truth 90–98 % of the time (the binomial error of 400 trials is 1.1 %), while the model's own
+// interval, which takes the lags as independent, covers it far less often (below 80 %): the test
+// tells the two apart.
+TEST(FitCoverage, JackknifeIntervalsCoverTheTruthUnderLagCorrelatedNoise) {
     gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(rng, 29);
+    gsl_rng_set(rng, 41);
+    const int blocks = 10, trials = 400, lags = 30;
+    const double alpha = 1.8, amplitude = 0.01, rho = 0.95, block_noise = 1e-4 * std::sqrt(blocks);
     std::vector<double> t;
-    for (int i = 0; i < 30; ++i) t.push_back(0.2 * std::pow(10.0, i / 29.0 * 1.3));
-    const int trials = 400;
-    int exp_over_power = 0, power_over_exp = 0, exp_over_stretched = 0;
+    for (int k = 0; k < lags; ++k) t.push_back(0.3 * std::pow(10.0, static_cast<double>(k) / (lags - 1)));
+    int covered = 0, model_covered = 0;
     for (int trial = 0; trial < trials; ++trial) {
-        std::vector<double> decay, power, sd, sp;
-        for (const double x : t) {
-            sd.push_back(0.05 * std::exp(-x / 0.7));
-            decay.push_back(std::exp(-x / 0.7) + gsl_ran_gaussian(rng, sd.back()));
-            sp.push_back(0.05 * std::pow(x, -2.5));
-            power.push_back(std::pow(x, -2.5) + gsl_ran_gaussian(rng, sp.back()));
+        std::vector<std::vector<double>> block(blocks, std::vector<double>(lags));
+        for (auto& curve : block) {
+            double noise = gsl_ran_gaussian(rng, block_noise);
+            for (int k = 0; k < lags; ++k) {
+                if (k > 0) noise = rho * noise + std::sqrt(1.0 - rho * rho) * gsl_ran_gaussian(rng, block_noise);
+                curve[k] = amplitude * std::pow(t[k], -alpha) + noise;
+            }
         }
-        const double aic_exp = analysis::fit_model("exp", t, decay, sd, 0, 10).aic();
-        if (aic_exp < analysis::fit_model("power", t, decay, sd, 0, 10).aic()) ++exp_over_power;
-        if (aic_exp < analysis::fit_model("stretched", t, decay, sd, 0, 10).aic()) ++exp_over_stretched;
-        if (analysis::fit_model("power", t, power, sp, 0, 10).aic() < analysis::fit_model("exp", t, power, sp, 0, 10).aic())
-            ++power_over_exp;
+        // The pooled mean, its delete-one replicates and the jackknife error of each lag.
+        std::vector<double> mean(lags, 0.0), sigma(lags, 0.0);
+        std::vector<std::vector<double>> replicates(blocks, std::vector<double>(lags, 0.0));
+        for (int k = 0; k < lags; ++k) {
+            for (int b = 0; b < blocks; ++b) mean[k] += block[b][k] / blocks;
+            for (int b = 0; b < blocks; ++b) {
+                replicates[b][k] = (mean[k] * blocks - block[b][k]) / (blocks - 1);
+                sigma[k] += (replicates[b][k] - mean[k]) * (replicates[b][k] - mean[k]);
+            }
+            sigma[k] = std::sqrt(sigma[k] * (blocks - 1) / blocks);
+        }
+        const analysis::FitResult fit = analysis::fit_model("power", t, mean, sigma, 0.0, 100.0);
+        const analysis::DataErrors errors = analysis::jackknife_errors(fit, t, replicates, sigma);
+        ASSERT_EQ(errors.degrees_of_freedom, blocks - 1);
+        covered += errors.low[1] <= alpha && alpha <= errors.high[1];
+        const double quantile = analysis::student_t_975(errors.degrees_of_freedom);
+        model_covered += std::fabs(fit.values[1] - alpha) <= quantile * fit.errors[1];
     }
     gsl_rng_free(rng);
-    // The wrong family misses by χ² in the thousands at this noise: the true one wins every time.
-    EXPECT_EQ(exp_over_power, trials);
-    EXPECT_EQ(power_over_exp, trials);
-    // The stretched exponential holds the exponential (β = 1), so its χ² is lower by Δχ², which
-    // for data from the exponential follows χ² with 1 degree of freedom (Wilks). AIC charges 2 for
-    // the extra parameter, so it keeps the exponential with probability P(χ²₁ < 2) = 0.843; the
-    // binomial error over 400 trials is 0.018, and [0.77, 0.91] is ±3.8 of it (two-sided 1.4e-4).
-    // An AIC without its penalty would never keep the exponential; one with a penalty of 1 per
-    // parameter would keep it with probability P(χ²₁ < 1) = 0.68.
-    const double kept = static_cast<double>(exp_over_stretched) / trials;
-    EXPECT_GT(kept, 0.77);
-    EXPECT_LT(kept, 0.91);
+    const double coverage = static_cast<double>(covered) / trials;
+    EXPECT_GE(coverage, 0.90);
+    EXPECT_LE(coverage, 0.98);
+    EXPECT_LT(static_cast<double>(model_covered) / trials, 0.80);
+    std::printf("95 %% intervals covering the truth: jackknife %.3f, model %.3f\n", coverage,
+                static_cast<double>(model_covered) / trials);
+}
+
+// Student's t at 97.5 %: 12.706 on 1 degree of freedom, 2.262 on 9, 1.960 in the limit (tables).
+TEST(Fit, StudentQuantiles) {
+    EXPECT_NEAR(analysis::student_t_975(1), 12.706, 1e-3);
+    EXPECT_NEAR(analysis::student_t_975(9), 2.262, 1e-3);
+    EXPECT_NEAR(analysis::student_t_975(100000), 1.960, 1e-3);
+}
+
+// The power-law range: a local exponent flat at 2 within its band over a decade is found there;
+// one that drifts from 1.5 to 3 (no power law) has no flat half decade; a band wider than ±0.5
+// claims nothing, however flat the values.
+TEST(Fit, PowerLawRangeNeedsAFlatResolvedExponentOverHalfADecade) {
+    std::vector<double> t, flat, drift, err, wide;
+    for (int k = 0; k < 40; ++k) {
+        t.push_back(0.1 * std::pow(10.0, k / 20.0));  // two decades, 20 lags a decade
+        flat.push_back(2.0);
+        drift.push_back(1.5 + 1.5 * k / 39.0);
+        err.push_back(0.02);
+        wide.push_back(0.3);
+    }
+    const analysis::PowerLawRange found = analysis::flat_range(t, flat, err, 2.0, 9, 0.2, 5.0);
+    EXPECT_TRUE(found.found);
+    EXPECT_DOUBLE_EQ(found.from, t[7]);  // the first lag at or after 0.2 and the last before 5
+    EXPECT_DOUBLE_EQ(found.to, t[33]);
+    EXPECT_FALSE(analysis::flat_range(t, drift, err, 2.25, 9, 0.1, 10.0).found);
+    EXPECT_FALSE(analysis::flat_range(t, flat, wide, 2.0, 9, 0.1, 10.0).found);
 }
 
 namespace {

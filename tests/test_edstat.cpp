@@ -1,6 +1,7 @@
 // `edstat` as a user runs it: tables from real run files, and bad input refused with exit 2.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <gsl/gsl_cdf.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -300,6 +301,15 @@ TEST_F(Edstat, FitsTheVacfAndRefusesUnknownColumnsAndEmptyWindows) {
     // ψ of a dilute-ish elastic fluid starts near exp(−t/τ) with τ of the order of the mean free time (~0.1).
     EXPECT_GT(t.at(0, "tau"), 0.03);
     EXPECT_LT(t.at(0, "tau"), 0.5);
+    // Its errors come from the data: the fit repeated on the vacf table's jackknife replicates, one
+    // per block, with the Student-t interval on (blocks − 1) degrees of freedom around it.
+    const double replicates = t.at(0, "replicates");
+    ASSERT_GE(replicates, 2.0);
+    const double half = gsl_cdf_tdist_Pinv(0.975, replicates - 1.0) * t.at(0, "tau_err");
+    EXPECT_NEAR(t.at(0, "tau_lo"), t.at(0, "tau") - half, 1e-9 * t.at(0, "tau"));
+    EXPECT_NEAR(t.at(0, "tau_hi"), t.at(0, "tau") + half, 1e-9 * t.at(0, "tau"));
+    EXPECT_GT(t.at(0, "tau_model_err"), 0.0);
+    EXPECT_GE(t.at(0, "tau_syst"), 0.0);
     std::string err;
     EXPECT_EQ(run_status(edstat("fit " + vacf.string() + " --column psi_zx -o " + (dir_ / "x.tsv").string()), &err), 2);
     EXPECT_NE(err.find("psi_zx"), std::string::npos) << err;
