@@ -1,5 +1,7 @@
 #include "order.hpp"
 
+#include "delaunay.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -40,27 +42,41 @@ double steinhardt_q6(const std::vector<Point>& positions, const Box& box, double
     return std::sqrt(4.0 * std::numbers::pi / 13.0 * common::q6m_norm2(total));
 }
 
+PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>& v, double length, double shift) {
+    const std::vector<PlaneBond> bonds = periodic_delaunay(u, v, length, shift);
+    std::complex<double> sum{0.0, 0.0};
+    for (const PlaneBond& bond : bonds) sum += std::polar(1.0, 6.0 * std::atan2(bond.dv, bond.du));  // same both ways
+    const double b = static_cast<double>(bonds.size());
+    if (bonds.size() < 2) return {std::nan(""), std::nan(""), static_cast<int>(bonds.size())};
+    return {std::abs(sum) / b, (std::norm(sum) - b) / (b * (b - 1.0)), static_cast<int>(bonds.size())};
+}
+
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,
-                      double thickness, double cutoff) {
+                      double thickness) {
     const char normal = plane == "xz" ? 'y' : 'z', other = plane == "xz" ? 'z' : 'y';
     const double L = box.length;
-    std::vector<const Point*> slab;
+    std::vector<double> u, v;
     for (const Point& p : positions) {
         double d = coordinate(p, normal) - centre;
         d -= L * std::nearbyint(d / L);
-        if (std::fabs(d) < 0.5 * thickness) slab.push_back(&p);
+        if (std::fabs(d) >= 0.5 * thickness) continue;
+        u.push_back(p.x - L * std::floor(p.x / L));
+        const double w = coordinate(p, other);
+        v.push_back(w - L * std::floor(w / L));
     }
-    std::complex<double> sum{0.0, 0.0};
-    int bonds = 0;
-    for (std::size_t a = 0; a < slab.size(); ++a)
-        for (std::size_t b = a + 1; b < slab.size(); ++b) {
-            const Point d = separation(*slab[a], *slab[b], box);
-            const double u = d.x, v = coordinate(d, other);
-            if (u * u + v * v >= cutoff * cutoff) continue;
-            sum += std::polar(1.0, 6.0 * std::atan2(v, u));  // e^{6iθ} is the same for both directions
-            ++bonds;
-        }
-    return {bonds ? std::abs(sum) / bonds : std::nan(""), bonds};
+    if (u.size() < 3) return {std::nan(""), std::nan(""), 0};
+    return plane_order(u, v, L, plane == "xy" ? box.offset : 0.0);
+}
+
+std::vector<double> density_profile(const std::vector<Point>& positions, double length, double bin) {
+    const int bins = static_cast<int>(std::floor(length / bin));
+    std::vector<double> density(bins, 0.0);
+    const double width = length / bins, volume = length * length * width;
+    for (const Point& p : positions) {
+        const double y = p.y - length * std::floor(p.y / length);
+        density[std::min(bins - 1, static_cast<int>(y / width))] += 1.0 / volume;
+    }
+    return density;
 }
 
 std::vector<double> planar_pair_correlation(const std::vector<Point>& positions, const Box& box,

@@ -24,15 +24,27 @@ double steinhardt_q6(const std::vector<Point>& positions, const Box& box, double
 // The fraction of solid-like spheres (ten Wolde–Frenkel) is common::solid_fraction.
 
 // The paper's planar q6 in one slab: centres with |coordinate − centre| < thickness/2 along the
-// slab's normal are projected on the plane; bonds join pairs closer than `cutoff` in the plane;
-// q6 = |Σ e^{6iθ}| / bonds with θ the bond angle to x. Plane "xz" (vorticity plane, normal y) or
-// "xy" (shear plane, normal z).
+// slab's normal are projected on the plane; bonds are the edges of the periodic plane's Delaunay
+// triangulation (delaunay.hpp); q6 = |Σ e^{6iθ}| / B over the B bonds, θ the bond angle to x.
+// Plane "xz" (vorticity plane, normal y) or "xy" (shear plane, normal z, images across y moved by
+// the Lees–Edwards offset).
+// q6 itself is biased up by noise: B bonds of random angles give |Σ e^{6iθ}|² = B on average, so
+// q6 ≈ 1/√B for a disordered slab. psi6_squared = (|Σ e^{6iθ}|² − B) / (B (B − 1)), the mean of
+// e^{6i(θ_k − θ_l)} over distinct pairs of bonds, has no such term: it averages to |⟨e^{6iθ}⟩|²,
+// 0 for bond angles without sixfold order (were the bonds independent; the floor it reaches in a
+// dense fluid, whose bonds are not, is measured on random points by the q6 table).
 struct PlanarOrder {
     double q6 = 0.0;
+    double psi6_squared = 0.0;
     int bonds = 0;
 };
+PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>& v, double length, double shift);
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,
-                      double thickness = 1.0, double cutoff = 1.4);
+                      double thickness = 1.0);
+
+// The number density across the gradient direction: spheres per bin of `bin` in y, divided by the
+// bin's volume L² bin (one snapshot).
+std::vector<double> density_profile(const std::vector<Point>& positions, double length, double bin);
 
 // Histogram of in-plane pair distances within slabs, normalised by the ideal 2D gas: g(r) at the
 // bin centres, averaged over the slabs at centres `centres`.

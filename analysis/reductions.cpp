@@ -3,6 +3,8 @@
 // GCC 12 warns wrongly about std::string concatenation here (GCC bug 105651, fixed in GCC 13).
 #pragma GCC diagnostic ignored "-Wrestrict"
 
+#include <gsl/gsl_rng.h>
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -226,6 +228,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                    "on >= 7 bonds below 1.4 d) among the crystallisation watch's records from the start of "
                    "production on; crystallised_at = the time of its first record, from t = 0 on, above " +
                        format_number(crystallised_solid_fraction) + " (nan: none; an FCC start reads 0); "
+                   "Pxy_err from the thermo series: the scatter of 10 batch means over sqrt(10); "
                    "density_contrast = std/mean of the sphere count in 10 slabs across y of the final state "
                    "(clustering), beside density_contrast_random = sqrt(9/N) of a uniform random arrangement; "
                    "profile_deviation = rms over 10 slabs in y of the slab mean of v_x - shear_rate (y - L/2) in the "
@@ -235,7 +238,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
     table.columns = {{"run", ""},         {"phi", "1"},         {"restitution", "1"}, {"shear_rate", "1/tau"},
                      {"N", "1"},          {"seed", "1"},        {"T", "m d^2/tau^2"}, {"T_over_shear2", "m d^2"},
                      {"Z", "1"},          {"Z_CS", "1"},        {"Pxx", "m/(d tau^2)"}, {"Pyy", "m/(d tau^2)"},
-                     {"Pzz", "m/(d tau^2)"}, {"Pxy", "m/(d tau^2)"}, {"collision_rate", "1/tau"},
+                     {"Pzz", "m/(d tau^2)"}, {"Pxy", "m/(d tau^2)"}, {"Pxy_err", "m/(d tau^2)"}, {"collision_rate", "1/tau"},
                      {"mean_free_time", "tau"}, {"mean_free_time_enskog", "tau"}, {"D", "d^2/tau"}, {"Q6", "1"},
                      {"crystallised", "1"}, {"solid_fraction_max", "1"}, {"crystallised_at", "tau"}, {"overlaps", "1"}, {"max_overlap", "d"}, {"density_contrast", "1"},
                      {"density_contrast_random", "1"}, {"profile_deviation", "d/tau"},
@@ -263,7 +266,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               static_cast<double>(s.seed), run.temperature,
                               s.shear_rate > 0 ? run.temperature / (s.shear_rate * s.shear_rate) : std::nan(""),
                               pressure / (rho * run.temperature), z_cs, t.pressure[0], t.pressure[4], t.pressure[8],
-                              t.pressure[1], t.collision_frequency, 1.0 / t.collision_frequency,
+                              t.pressure[1], t.pressure_xy_error, t.collision_frequency, 1.0 / t.collision_frequency,
                               enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
                               q6 > crystallised_q6 ? 1.0 : 0.0, watch.production_max, watch.crystallised_at,
                               static_cast<double>(t.overlaps), t.max_overlap,
@@ -358,19 +361,28 @@ void require_state_point_of(const Frames& frames, const StatePoint& first, const
 
 Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr) {
     if (paths.empty()) throw InputError("no run files given");
-    constexpr double thickness = 1.0, cutoff = 1.4, bin = 0.05;
+    constexpr double thickness = 1.0, cutoff = 1.4, bin = 0.05, profile_bin = 0.05;
     constexpr int bins = 80;
     Table table;
-    table.columns = {{"plane", ""}, {"q6", "1"}, {"q6_err", "1"}, {"noise_floor", "1"}, {"bonds_per_slab", "1"},
-                     {"samples", "1"}};
+    table.columns = {{"plane", ""}, {"q6", "1"}, {"q6_err", "1"}, {"q6_random", "1"}, {"psi6_squared", "1"},
+                     {"psi6_squared_err", "1"}, {"psi6_squared_random", "1"}, {"psi6_squared_random_err", "1"},
+                     {"bonds_per_slab", "1"}, {"samples", "1"}, {"layering_peak", "1"}, {"layering_peak_err", "1"},
+                     {"layering_peak_y", "d"}, {"layering_sigmas", "1"}};
     std::vector<double> global, crystal;
     std::vector<double> g_xz(bins, 0.0), g_xy(bins, 0.0);
     int frames_seen = 0;
-    std::vector<std::vector<double>> q6_samples(2), bond_samples(2);
+    std::vector<std::vector<double>> q6_samples(2), bond_samples(2), psi6_samples(2), random_q6(2), random_psi6(2);
+    // The floor of both estimators, measured: the same slabs with their points placed uniformly at
+    // random (a disordered arrangement of the same density), from a fixed seed.
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 6);
+    std::vector<double> profile_sum, profile_square;
     const char* planes[2] = {"xz", "xy"};
     StatePoint first_state;
+    double box_length = 0.0;
     for (const std::string& path : paths) {
         const Frames frames = read_frames(path);
+        box_length = frames.box_length;
         if (&path == &paths.front()) first_state = frames.state;
         else require_state_point_of(frames, first_state, paths.front());
         const double L = frames.box_length;
@@ -386,11 +398,29 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
             crystal.push_back(common::solid_fraction(flat, box, {.cutoff = cutoff}));
             for (int p = 0; p < 2; ++p)
                 for (const double c : centres) {
-                    const PlanarOrder o = planar_q6(points, box, planes[p], c, thickness, cutoff);
-                    if (o.bonds == 0) continue;
+                    const PlanarOrder o = planar_q6(points, box, planes[p], c, thickness);
+                    if (o.bonds < 2) continue;
                     q6_samples[p].push_back(o.q6);
+                    psi6_samples[p].push_back(o.psi6_squared);
                     bond_samples[p].push_back(o.bonds);
+                    // As many random points as the slab holds spheres: a triangulation has about 3 bonds a point.
+                    const int count = static_cast<int>(std::lround(o.bonds / 3.0));
+                    if (count < 3) continue;
+                    std::vector<double> u(count), v(count);
+                    for (int k = 0; k < count; ++k) {
+                        u[k] = gsl_rng_uniform(rng) * L;
+                        v[k] = gsl_rng_uniform(rng) * L;
+                    }
+                    const PlanarOrder r = plane_order(u, v, L, 0.0);
+                    random_q6[p].push_back(r.q6);
+                    random_psi6[p].push_back(r.psi6_squared);
                 }
+            const std::vector<double> profile = density_profile(points, L, profile_bin);
+            if (profile_sum.empty()) profile_sum.assign(profile.size(), 0.0), profile_square.assign(profile.size(), 0.0);
+            for (std::size_t k = 0; k < std::min(profile.size(), profile_sum.size()); ++k) {
+                profile_sum[k] += profile[k];
+                profile_square[k] += profile[k] * profile[k];
+            }
             const auto a = planar_pair_correlation(points, box, "xz", centres, thickness, bin, bins);
             const auto b = planar_pair_correlation(points, box, "xy", centres, thickness, bin, bins);
             for (int k = 0; k < bins; ++k) {
@@ -400,7 +430,29 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
             ++frames_seen;
         }
     }
+    gsl_rng_free(rng);
     if (frames_seen == 0) throw InputError(paths.front() + ": no snapshots");
+    // Layering: the bin of ρ(y) that stands most errors above the mean density (errors from the
+    // scatter over snapshots), its height ρ/ρ̄ − 1 and where it is.
+    double peak = std::nan(""), peak_err = std::nan(""), peak_y = std::nan(""), peak_sigmas = std::nan("");
+    if (frames_seen >= 2) {
+        double mean_density = 0.0;
+        for (const double s : profile_sum) mean_density += s / frames_seen / static_cast<double>(profile_sum.size());
+        const double width = box_length / static_cast<double>(profile_sum.size());
+        for (std::size_t k = 0; k < profile_sum.size(); ++k) {
+            const double m = profile_sum[k] / frames_seen;
+            const double var = std::max(0.0, (profile_square[k] / frames_seen - m * m) * frames_seen / (frames_seen - 1.0));
+            const double err = std::sqrt(var / frames_seen) / mean_density;
+            const double height = m / mean_density - 1.0;
+            const double sigmas = err > 0 ? height / err : 0.0;
+            if (!(sigmas <= peak_sigmas)) {
+                peak = height;
+                peak_err = err;
+                peak_y = (k + 0.5) * width;
+                peak_sigmas = sigmas;
+            }
+        }
+    }
     auto mean_error = [](const std::vector<double>& v) {
         double m = 0.0, s = 0.0;
         for (const double x : v) m += x / static_cast<double>(v.size());
@@ -410,9 +462,13 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
     const auto [q6_global, q6_global_err] = mean_error(global);
     const auto [fraction, fraction_err] = mean_error(crystal);
     table.notes = {command,
-                   "planar q6 = |sum over bonds of exp(6 i theta)| / bonds in slabs 1 d thick (x-z: slabs in y; x-y: "
-                   "slabs in z), bonds below 1.4 d in the plane, Lees-Edwards image across y; mean and error over "
-                   "slabs and snapshots; noise_floor = 1/sqrt(bonds_per_slab), the value of a random arrangement",
+                   "planar q6 = |sum over bonds of exp(6 i theta)| / B in slabs 1 d thick (x-z: slabs in y; x-y: "
+                   "slabs in z), the B bonds the edges of the periodic 2D Delaunay triangulation (Qhull), Lees-Edwards "
+                   "image across y; psi6_squared = (|sum|^2 - B) / (B (B - 1)), free of the 1/B noise term; mean and "
+                   "error over slabs and snapshots; _random: the same on the slabs' points placed uniformly at random "
+                   "(the measured floor)",
+                   "layering: the 0.05 d bin of rho(y) standing most errors above the mean density: height rho/mean - 1 "
+                   "(layering_peak), its error over snapshots, its y and the height in errors",
                    "global Steinhardt Q6 (bonds below 1.4 d) = " + format_number(q6_global) + " +- " +
                        format_number(q6_global_err) + " over " + std::to_string(frames_seen) + " snapshots",
                    "crystal-like fraction (ten Wolde-Frenkel: q6.q6 > 0.7 on >= 7 bonds) = " + format_number(fraction) +
@@ -421,9 +477,14 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
     for (int p = 0; p < 2; ++p) {
         const auto [q, q_err] = mean_error(q6_samples[p]);
         const auto [bonds, bonds_err] = mean_error(bond_samples[p]);
+        const auto [psi6, psi6_err] = mean_error(psi6_samples[p]);
+        const auto [q_random, q_random_err] = mean_error(random_q6[p]);
+        const auto [psi6_random, psi6_random_err] = mean_error(random_psi6[p]);
         (void)bonds_err;
+        (void)q_random_err;
         table.row_labels.push_back(planes[p]);
-        table.rows.push_back({q, q_err, 1.0 / std::sqrt(bonds), bonds, static_cast<double>(q6_samples[p].size())});
+        table.rows.push_back({q, q_err, q_random, psi6, psi6_err, psi6_random, psi6_random_err, bonds,
+                              static_cast<double>(q6_samples[p].size()), peak, peak_err, peak_y, peak_sigmas});
     }
     if (gr) {
         gr->notes = {command, "2D pair correlation g(r) within the same slabs, normalised by an ideal 2D gas of the "

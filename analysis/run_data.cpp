@@ -114,6 +114,22 @@ RunTotals read_totals(hid_t file, const StatePoint& state, const std::string& pa
     const auto pressure = h5::read_doubles(file, "/results/production/pressure_tensor");
     if (pressure.size() != 9) throw InputError(path + ": /results/production/pressure_tensor is not 3x3");
     std::copy(pressure.begin(), pressure.end(), t.pressure);
+    if (h5::exists(file, "/results/thermo/pressure_tensor")) {
+        const auto series = h5::read_doubles(file, "/results/thermo/pressure_tensor/value");
+        constexpr std::size_t batches = 10;
+        const std::size_t records = series.size() / 9, per_batch = records / batches;
+        if (per_batch >= 1) {
+            const std::size_t skipped = records - per_batch * batches;  // the first few, nearest the equilibration
+            double means[batches] = {}, mean = 0.0, spread = 0.0;
+            for (std::size_t b = 0; b < batches; ++b) {
+                for (std::size_t k = 0; k < per_batch; ++k) means[b] += series[9 * (skipped + b * per_batch + k) + 1];
+                means[b] /= static_cast<double>(per_batch);
+                mean += means[b] / batches;
+            }
+            for (const double m : means) spread += (m - mean) * (m - mean);
+            t.pressure_xy_error = std::sqrt(spread / (batches - 1) / batches);
+        }
+    }
     t.collision_frequency = read_scalar(file, "/results/production/collision_frequency", path);
     t.overlaps = read_integer(file, "/parameters/counters/overlaps", path);
     t.max_overlap = read_scalar(file, "/parameters/counters/max_overlap", path);

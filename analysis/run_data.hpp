@@ -2,6 +2,7 @@
 // code includes no engine header and parses the stored config text itself.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,9 @@ struct SolidFractionSeries {
 // What the summary table needs besides the correlations.
 struct RunTotals {
     double pressure[9] = {};         // production average, row-major
+    // The error of P_xy from the thermo series (the tensor averaged over each thermo interval):
+    // the scatter of the means of 10 consecutive batches of records, over √10. nan without records.
+    double pressure_xy_error = std::nan("");
     double collision_frequency = 0.0;
     std::int64_t overlaps = 0;
     double max_overlap = 0.0;  // deepest overlap seen, in d

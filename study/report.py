@@ -17,7 +17,7 @@ import tomllib
 from pathlib import Path
 
 from methods_report import Methods
-from tables import Table, markdown_table, number, phi_text, with_error
+from tables import Table, ladder_groups, markdown_table, number, phi_text, with_error
 
 
 def sound_crossing_time(phi, particles, temperature=1.0):
@@ -58,10 +58,10 @@ class Study:
     # (Student's t tails), and the cage reversal of the dense elastic fluid is 10 times deeper.
     NEGATIVE_RULE = '$\\psi < -0.01$ and $< -4\\sigma$ at some lag'
 
-    def negative_region(self, run, depth=0.01, sigmas=4.0):
+    def negative_region(self, run, depth=0.01, sigmas=4.0, column='psi'):
         """The first lag of a negative region (None if there is none), and the most negative psi."""
         v = self.vacf[run]
-        t, psi, err = v.column('t'), v.column('psi'), v.column('psi_err')
+        t, psi, err = v.column('t'), v.column(column), v.column(column + '_err')
         first = next((t[k] for k in range(len(t)) if psi[k] < -depth and psi[k] < -sigmas * err[k]), None)
         k_min = min(range(len(t)), key=lambda k: psi[k])
         return first, psi[k_min], err[k_min], t[k_min]
@@ -189,10 +189,11 @@ class Study:
         for r in self.runs:
             q = self.q6[r]
             rows.append([r] + [x for plane in ('xz', 'xy') for x in
-                               (with_error(q[plane]['q6'], q[plane]['q6_err']), number(q[plane]['noise_floor']))]
-                        + [number(self.summary[r]['Q6'])])
-        return markdown_table(['run', '$q_6$ x-z (vorticity)', 'noise floor', '$q_6$ x-y (shear)', 'noise floor',
-                               'global $Q_6$'], rows)
+                               (with_error(q[plane]['q6'], q[plane]['q6_err']), number(q[plane]['q6_random']),
+                                with_error(q[plane]['psi6_squared'], q[plane]['psi6_squared_err']))]
+                        + [with_error(q['xz']['layering_peak'], q['xz']['layering_peak_err']), number(self.summary[r]['Q6'])])
+        return markdown_table(['run', '$q_6$ x-z', 'random', '$\\psi_6^2$ x-z', '$q_6$ x-y', 'random', '$\\psi_6^2$ x-y',
+                               'layering', 'global $Q_6$'], rows)
 
     def table_claims(self):
         """One row per claim of the paper: the measured value at each phi, a verdict, the rule."""
@@ -249,9 +250,11 @@ class Study:
                   'systematic, where the local exponent is flat over half a decade',
                   lambda r: no_power_law(self.fit_tail[r]))
         if self.sheared:
+            components = ('psi', 'psi_xx', 'psi_yy', 'psi_zz')
             claim('sheared: $\\psi$ shows no negative region', self.sheared,
-                  lambda r: f'min $\\psi$ = {with_error(*self.negative_region(r)[1:3])}',
-                  lambda r: first_negative(r) is None, 'no negative region: not ' + self.NEGATIVE_RULE)
+                  lambda r: 'min ' + '/'.join(number(self.negative_region(r, column=c)[1]) for c in components),
+                  lambda r: all(self.negative_region(r, column=c)[0] is None for c in components),
+                  'no negative region in $\\psi$, $\\psi_{xx}$, $\\psi_{yy}$, $\\psi_{zz}$: not ' + self.NEGATIVE_RULE)
             claim('sheared: $\\psi$ decays faster than $t^{-3/2}$', self.sheared,
                   lambda r: f"$\\alpha$ in {self.interval(self.fit_power[r], 'alpha')[0]}",
                   lambda r: self.interval(self.fit_power[r], 'alpha')[1] > 1.5,
@@ -285,16 +288,70 @@ class Study:
                   lambda r: all(v is not None and abs(v[0] - 1) < 0.1 for v in slopes(r).values()),
                   'mean local slope (x/y/z) for $\\dot\\gamma t \\ge 1$ within 0.1 of 1')
 
-            def q6_text(r):
-                q = self.q6[r]
-                return '/'.join(number(q[p]['q6']) for p in ('xz', 'xy')) + f" (floor {number(q['xz']['noise_floor'])})"
+            # |<e^{6i theta}>|^2 without its noise term (psi6_squared), judged against 0.03^2 with 2 errors.
+            limit = 0.03 ** 2
 
-            claim('sheared: $q_6 < 0.03$ in the vorticity and shear planes', self.sheared, q6_text,
-                  lambda r: all(self.q6[r][p]['q6'] < 0.03 for p in ('xz', 'xy')), '$q_6$ (x-z/x-y) below 0.03')
-            claim('sheared: no hexagonal order in those planes', self.sheared, q6_text,
-                  lambda r: all(self.q6[r][p]['q6'] < 1.5 * self.q6[r][p]['noise_floor'] for p in ('xz', 'xy')),
-                  '$q_6$ below 1.5 times the noise floor of a random arrangement')
+            def psi6(r, p):
+                q = self.q6[r][p]
+                return q['psi6_squared'], q['psi6_squared_err']
+
+            def psi6_text(r):
+                return '/'.join(with_error(*psi6(r, p)) for p in ('xz', 'xy'))
+
+            def psi6_undecided(r):
+                wide = any(psi6(r, p)[0] - 2 * psi6(r, p)[1] <= limit < psi6(r, p)[0] + 2 * psi6(r, p)[1]
+                           for p in ('xz', 'xy'))
+                return 'the error of $\\psi_6^2$ straddles $0.03^2$' if wide else None
+
+            claim('sheared: $q_6 < 0.03$ in the vorticity and shear planes', self.sheared, psi6_text,
+                  lambda r: all(psi6(r, p)[0] + 2 * psi6(r, p)[1] < limit for p in ('xz', 'xy')),
+                  'the unbiased $\\psi_6^2 = (|\\sum e^{6i\\theta}|^2 - B)/(B(B-1))$ over Delaunay bonds (x-z/x-y), '
+                  'plus 2 errors, below $0.03^2$', psi6_undecided)
+            claim('sheared: no hexagonal order in those planes', self.sheared,
+                  lambda r: '/'.join(f"{number(self.q6[r][p]['q6'])} vs {number(self.q6[r][p]['q6_random'])}"
+                                     for p in ('xz', 'xy')),
+                  lambda r: all(self.q6[r][p]['q6'] < 1.5 * self.q6[r][p]['q6_random'] for p in ('xz', 'xy')),
+                  '$q_6$ below 1.5 times its value on the same slabs with their points placed at random')
+
+            def layered(r):
+                q = self.q6[r]['xz']
+                return q['layering_peak'] > 0.2 and q['layering_sigmas'] > 5
+
+            claim('sheared: no layering across the gradient', self.sheared,
+                  lambda r: f"peak of $\\rho(y)/\\bar\\rho - 1$ = {with_error(self.q6[r]['xz']['layering_peak'], self.q6[r]['xz']['layering_peak_err'])}",
+                  lambda r: not layered(r),
+                  'no 0.05 d bin of $\\rho(y)$ more than 20 % and 5 errors above the mean density')
+        rows.append(self.stress_claim())
         return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
+
+    def stress_claim(self):
+        """No analytic shear-rate^(3/2) term in the stress: P_xy / shear_rate^2 of the methods preset's
+        sheared ladder (phi = 0.5, e = 0.9) must not depend on N at the two largest N."""
+        text = 'sheared: no $\\dot\\gamma^{3/2}$ term in the stress'
+        rule = ('$P_{xy}/\\dot\\gamma^2$ of the sheared cost-error ladder, longest run at each $N$: the two largest '
+                '$N$ agree within 2 errors (batch means of the thermo series); an $N$-dependent excess would be the '
+                'correction')
+        if not Methods.built(self.methods):
+            return [text, 'the methods preset was not built', 'untestable here: no runs at several $N$', rule]
+        tables = self.methods / 'tables'
+        summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
+        longest = {}
+        for runs in ladder_groups(self.methods).values():
+            for r in runs:
+                s = summary.get(r)
+                if s is None or s['shear_rate'] <= 0:
+                    continue
+                config = tomllib.loads((self.methods / 'configs' / f'{r}.toml').read_text())
+                length = config['run']['production']
+                if s['N'] not in longest or length > longest[s['N']][0]:
+                    longest[s['N']] = (length, s['Pxy'] / s['shear_rate'] ** 2, s['Pxy_err'] / s['shear_rate'] ** 2)
+        sizes = sorted(longest)
+        shown = '; '.join(f'$N$ = {int(n)}: {with_error(longest[n][1], longest[n][2])}' for n in sizes)
+        if len(sizes) < 2 or not all(math.isfinite(longest[n][2]) for n in sizes[-2:]):
+            return [text, shown or 'no sheared ladder', 'untestable here: fewer than two sizes with errors', rule]
+        (_, a, ea), (_, b, eb) = longest[sizes[-2]], longest[sizes[-1]]
+        verdict = 'supported' if abs(a - b) < 2 * math.hypot(ea, eb) else f'differs: $N$ = {int(sizes[-1])} against {int(sizes[-2])}'
+        return [text, shown, verdict, rule]
 
 
 def fill(template, study):

@@ -400,70 +400,97 @@ TEST(Fit, AWindowWithoutEnoughPointsIsRefused) {
 
 namespace {
 
-// A k × k patch of a planar lattice of spacing 1.05 with the basis vectors (1, 0) and `second`
-// (in units of the spacing), rotated by `angle` about the slab normal and placed around `centre`
-// in the plane (u, v) = (x, z) for "xz" or (x, y) for "xy"; the slab coordinate is `depth`.
-std::vector<analysis::Point> planar_patch(int k, double second_u, double second_v, double angle, const std::string& plane,
-                                          double depth) {
-    std::vector<analysis::Point> points;
-    const double c = std::cos(angle), s = std::sin(angle), a = 1.05, centre = 20.0;
-    for (int row = 0; row < k; ++row)
-        for (int col = 0; col < k; ++col) {
-            const double u0 = a * (col + second_u * row), v0 = a * second_v * row;
-            const double u = centre + c * u0 - s * v0, v = centre + s * u0 + c * v0;
-            points.push_back(plane == "xz" ? analysis::Point{u, depth, v} : analysis::Point{u, v, depth});
+// A triangular lattice filling the periodic plane of edge L: `columns` sites a row, spacing
+// a = L/columns, `rows` rows (even) L/rows apart, every other row moved by a/2; rows = 30 for
+// columns = 26 makes the triangles equilateral to 7e-4. With `shift` a whole number of spacings
+// the lattice also continues across a Lees–Edwards boundary moved by it.
+void triangular_plane(int columns, int rows, double L, std::vector<double>& u, std::vector<double>& v) {
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < columns; ++c) {
+            u.push_back((c + 0.5 * (r % 2) + 0.25) * L / columns);
+            v.push_back((r + 0.5) * L / rows);
         }
-    return points;
 }
 
 }  // namespace
 
-TEST(Order, PlanarQ6IsOneForARotatedTriangularSlab) {
-    // A triangular patch turned by 0.3 rad in its plane: every bond angle is 0.3 + kπ/3, so
-    // Σ e^{6iθ} = bonds · e^{1.8 i} and q6 = |Σ|/bonds = 1 to round-off, while the real part
-    // alone would give cos 1.8 = −0.23. In both planes, the shear plane in a sheared box (the
-    // patch sits far from the y faces, so the offset never enters a bond).
+TEST(Order, DelaunayBondsOfATriangularLatticeGiveQ6OfOne) {
+    // A periodic triangulation of V points has exactly 3V edges (Euler on the torus), so the bonds
+    // count the periodic images right; every bond angle is a multiple of 60° up to the 7e-4 strain,
+    // so q6 and the unbiased ψ6² are 1 to about 1e-5. Also across a sheared boundary (x–y plane,
+    // offset 5 spacings), and when the plane is taken from spheres in a slab.
+    const double L = 26.0 * 1.05;
+    std::vector<double> u, v;
+    triangular_plane(26, 30, L, u, v);
+    for (const double shift : {0.0, 5.0 * L / 26.0, -3.0 * L / 26.0}) {
+        const analysis::PlanarOrder o = analysis::plane_order(u, v, L, shift);
+        EXPECT_EQ(o.bonds, 3 * static_cast<int>(u.size())) << shift;
+        EXPECT_NEAR(o.q6, 1.0, 1e-4) << shift;
+        EXPECT_NEAR(o.psi6_squared, 1.0, 2e-4) << shift;
+    }
     for (const std::string plane : {"xz", "xy"}) {
-        const std::vector<analysis::Point> points = planar_patch(12, 0.5, std::sqrt(0.75), 0.3, plane, 10.0);
-        const analysis::PlanarOrder o = analysis::planar_q6(points, {40.0, plane == "xy" ? 7.3 : 0.0}, plane, 10.0);
-        // 12 × 12 sites: 12·11 bonds along the rows and 23 between each of the 11 pairs of rows, 385
-        // of length 1.05 (the next neighbours are 1.82 away, beyond the 1.4 cut-off).
-        EXPECT_EQ(o.bonds, 385) << plane;
-        // Round-off of 385 unit phasors summed: ~1e-14; 1e-12 is the tolerance.
-        EXPECT_NEAR(o.q6, 1.0, 1e-12) << plane;
-        // A slab that misses the patch has no bonds.
-        EXPECT_EQ(analysis::planar_q6(points, {40.0, 0.0}, plane, 20.0).bonds, 0) << plane;
+        std::vector<analysis::Point> points;
+        for (std::size_t k = 0; k < u.size(); ++k)
+            points.push_back(plane == "xz" ? analysis::Point{u[k], 10.2, v[k]} : analysis::Point{u[k], v[k], 10.2});
+        points.push_back(plane == "xz" ? analysis::Point{3.0, 20.0, 3.0} : analysis::Point{3.0, 3.0, 20.0});  // off the slab
+        const analysis::PlanarOrder o = analysis::planar_q6(points, {L, plane == "xy" ? 5.0 * L / 26.0 : 0.0}, plane, 10.0);
+        EXPECT_EQ(o.bonds, 3 * static_cast<int>(u.size())) << plane;
+        EXPECT_NEAR(o.q6, 1.0, 1e-4) << plane;
     }
 }
 
-TEST(Order, PlanarQ6OfASquareLatticeVanishes) {
-    // Four-fold order has no six-fold component: bonds at θ and θ + π/2 give e^{6iθ} and −e^{6iθ},
-    // and a k × k square patch has as many bonds along one axis as along the other (k(k − 1)
-    // each; the diagonals, 1.48 long, are beyond the 1.4 cut-off). So q6 = 0 up to round-off, at
-    // any orientation; a code that let four-fold order pass for six-fold would give far more.
-    for (const double angle : {0.0, 0.3, 0.7}) {
-        const analysis::PlanarOrder o =
-            analysis::planar_q6(planar_patch(12, 0.0, 1.0, angle, "xz", 10.0), {40.0, 0.0}, "xz", 10.0);
-        EXPECT_EQ(o.bonds, 2 * 12 * 11) << angle;
-        EXPECT_NEAR(o.q6, 0.0, 1e-12) << angle;
-    }
-}
-
-TEST(Order, PlanarQ6OfRandomPointsStaysNearTheNoiseFloor) {
+TEST(Order, UnbiasedPsi6OfRandomPointsIsConsistentWithZero) {
+    // Uniform random points: the angles of Delaunay bonds carry no sixfold order. q6 = |Σ|/B sits
+    // near its noise floor ~1/√B, far above 0; ψ6² = (|Σ|² − B)/(B(B − 1)) averages to ~0. Over
+    // 200 slabs of 150 points its mean must lie within 4 standard errors of 0, while q6 stays
+    // well above 0.02 (about 1/√450).
     gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, 5);
     const double L = 12.0;
-    int within = 0, slabs = 0;
-    for (int trial = 0; trial < 50; ++trial) {
-        std::vector<analysis::Point> points(800);
-        for (auto& p : points) p = {L * gsl_rng_uniform(rng), L * gsl_rng_uniform(rng), L * gsl_rng_uniform(rng)};
-        const analysis::PlanarOrder o = analysis::planar_q6(points, {L, 0.0}, "xz", 6.0);
-        // For random bond angles E q6 = √(π/4)/√bonds; exceeding 3/√bonds has odds ~ e^-9.
-        if (o.q6 < 3.0 / std::sqrt(o.bonds)) ++within;
-        ++slabs;
+    std::vector<double> psi6, q6;
+    for (int trial = 0; trial < 200; ++trial) {
+        std::vector<double> u(150), v(150);
+        for (int k = 0; k < 150; ++k) {
+            u[k] = L * gsl_rng_uniform(rng);
+            v[k] = L * gsl_rng_uniform(rng);
+        }
+        const analysis::PlanarOrder o = analysis::plane_order(u, v, L, 0.0);
+        EXPECT_EQ(o.bonds, 450);
+        psi6.push_back(o.psi6_squared);
+        q6.push_back(o.q6);
     }
     gsl_rng_free(rng);
-    EXPECT_EQ(within, slabs);
+    double mean = 0.0, spread = 0.0, q6_mean = 0.0;
+    for (std::size_t k = 0; k < psi6.size(); ++k) {
+        mean += psi6[k] / psi6.size();
+        q6_mean += q6[k] / q6.size();
+    }
+    for (const double x : psi6) spread += (x - mean) * (x - mean);
+    const double error = std::sqrt(spread / (psi6.size() - 1) / psi6.size());
+    EXPECT_LT(std::fabs(mean), 4.0 * error) << mean << " +- " << error;
+    EXPECT_GT(q6_mean, 0.02);
+}
+
+TEST(Order, DensityProfileShowsTheLayersOfALayeredPacking) {
+    // Spheres in planes y = 1, 2, ..., 8 of a box of 8 (8 × 8 a plane, 512): in 0.05 d bins all
+    // of them fall in 8 of the 160 bins, each at 20 times the mean density; a uniform random
+    // arrangement has no such bin.
+    const double L = 8.0;
+    std::vector<analysis::Point> layered;
+    for (int layer = 0; layer < 8; ++layer)
+        for (int i = 0; i < 64; ++i) layered.push_back({(i % 8) + 0.5, layer + 0.52, (i / 8) + 0.5});
+    const std::vector<double> profile = analysis::density_profile(layered, L, 0.05);
+    ASSERT_EQ(profile.size(), 160u);
+    const double mean = 512.0 / (L * L * L);
+    int peaks = 0;
+    for (std::size_t k = 0; k < profile.size(); ++k) {
+        if (profile[k] > 0) {
+            EXPECT_NEAR(profile[k] / mean, 20.0, 1e-9) << k;
+            EXPECT_EQ(k % 20, 10u) << k;  // y = layer + 0.52 lies in bin 20 layer + 10
+            ++peaks;
+        }
+    }
+    EXPECT_EQ(peaks, 8);
 }
 
 TEST(Summary, DensityContrastSeesBandsAndNotAUniformLayout) {

@@ -285,6 +285,11 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
     // finite size of N = 500 shifts Z by O(1/N): 2 % is far outside all three and catches a
     // pressure tensor off by a factor (a virial with its ½ missing is 60 % off).
     EXPECT_NEAR(t.at(0, "Z") / t.at(0, "Z_CS"), 1.0, 0.02);
+    // At rest the shear stress averages to zero: P_xy within 4 of its batch-means errors of 0, and
+    // that error a fraction of the pressure's scale (P ~ 1 here) but not zero.
+    EXPECT_GT(t.at(0, "Pxy_err"), 0.0);
+    EXPECT_LT(t.at(0, "Pxy_err"), 0.1);
+    EXPECT_LT(std::fabs(t.at(0, "Pxy")), 4.0 * t.at(0, "Pxy_err")) << t.at(0, "Pxy") << " +- " << t.at(0, "Pxy_err");
     EXPECT_LT(t.at(0, "Q6"), 0.05);   // melted: no bond order (N = 500: ~1/√(6N) ≈ 0.02)
     EXPECT_EQ(t.at(0, "crystallised"), 0.0);
     EXPECT_GT(t.at(1, "Q6"), 0.3);    // the FCC start kept its lattice (perfect FCC: 0.575)
@@ -318,16 +323,15 @@ TEST_F(Edstat, FitsTheVacfAndRefusesUnknownColumnsAndEmptyWindows) {
     EXPECT_FALSE(fs::exists(dir_ / "x.tsv"));
 }
 
-TEST_F(Edstat, Q6TableHasBothPlanesWithTheirNoiseFloorAndAGr) {
+TEST_F(Edstat, Q6TableHasBothPlanesWithTheirMeasuredFloorAndAGr) {
     const fs::path table = dir_ / "q6.tsv", gr = dir_ / "gr.tsv";
     ASSERT_EQ(run_status(edstat("q6 " + (dir_ / "fluid.h5").string() + " -o " + table.string() + " --gr " + gr.string())), 0);
     const Rows t = read_table(table);
     ASSERT_EQ(t.rows.size(), 2u);
-    // The planar q6 recomputed here from the stored frames (all of them, as the table takes):
-    // slabs 1 d thick at y (plane x–z) or z (plane x–y) = (s + ½) L / ⌊L⌋, bonds between slab
-    // members closer than 1.4 d in the plane (nearest periodic image; the run is at rest), and
-    // q6 = |Σ e^{6iθ}| / bonds per slab, averaged over slabs and frames; the noise floor is
-    // 1/√(mean bonds per slab), the q6 of bonds at random angles.
+    // The slabs recounted here from the stored frames (all of them, as the table takes): slabs
+    // 1 d thick at y (plane x–z) or z (plane x–y) = (s + ½) L / ⌊L⌋. Their bonds are the edges of
+    // a periodic triangulation, exactly three per member (Euler on the torus), so the table's
+    // mean bonds per slab is three times the mean membership.
     {
         const common::h5::Handle f = common::h5::open_file((dir_ / "fluid.h5").string());
         std::vector<hsize_t> dims;
@@ -337,51 +341,42 @@ TEST_F(Edstat, Q6TableHasBothPlanesWithTheirNoiseFloorAndAGr) {
         const double L = edges[0];
         const int slabs = static_cast<int>(std::floor(L));
         for (std::size_t plane = 0; plane < 2; ++plane) {
-            const int normal = plane == 0 ? 1 : 2, other = plane == 0 ? 2 : 1;  // row 0 is x–z, row 1 x–y
-            double q6_sum = 0.0, bonds_sum = 0.0, samples = 0.0;
+            const int normal = plane == 0 ? 1 : 2;  // row 0 is x–z, row 1 x–y
+            double members = 0.0, samples = 0.0;
             for (std::size_t fr = 0; fr < frames; ++fr)
                 for (int s = 0; s < slabs; ++s) {
                     const double centre = (s + 0.5) * L / slabs;
-                    std::vector<std::size_t> members;
+                    double count = 0.0;
                     for (std::size_t i = 0; i < n; ++i) {
                         double d = position[3 * (fr * n + i) + normal] - centre;
                         d -= L * std::round(d / L);
-                        if (std::fabs(d) < 0.5) members.push_back(i);
+                        if (std::fabs(d) < 0.5) count += 1.0;
                     }
-                    std::complex<double> sum = 0.0;
-                    int bonds = 0;
-                    for (std::size_t a = 0; a < members.size(); ++a)
-                        for (std::size_t b = a + 1; b < members.size(); ++b) {
-                            const double* pa = &position[3 * (fr * n + members[a])];
-                            const double* pb = &position[3 * (fr * n + members[b])];
-                            double u = pb[0] - pa[0], v = pb[other] - pa[other];
-                            u -= L * std::round(u / L);
-                            v -= L * std::round(v / L);
-                            if (u * u + v * v >= 1.4 * 1.4) continue;
-                            sum += std::exp(std::complex<double>(0.0, 6.0 * std::atan2(v, u)));
-                            ++bonds;
-                        }
-                    if (bonds == 0) continue;
-                    q6_sum += std::abs(sum) / bonds;
-                    bonds_sum += bonds;
+                    if (count < 3) continue;
+                    members += count;
                     samples += 1.0;
                 }
-            // The same bonds summed in another order: round-off, 1e-12.
-            EXPECT_NEAR(t.at(plane, "bonds_per_slab"), bonds_sum / samples, 1e-9) << "plane " << plane;
-            EXPECT_NEAR(t.at(plane, "q6"), q6_sum / samples, 1e-12) << "plane " << plane;
-            EXPECT_NEAR(t.at(plane, "noise_floor"), 1.0 / std::sqrt(bonds_sum / samples), 1e-12) << "plane " << plane;
+            EXPECT_NEAR(t.at(plane, "bonds_per_slab"), 3.0 * members / samples, 1e-9) << "plane " << plane;
+            EXPECT_EQ(t.at(plane, "samples"), samples) << "plane " << plane;
         }
     }
     for (std::size_t r = 0; r < 2; ++r) {
         EXPECT_GT(t.at(r, "bonds_per_slab"), 20.0);
-        // A fluid has no planar order: for bonds at independent random angles q6 has the mean
-        // √(π/4) × floor = 0.89 floor (Rayleigh), and a fluid's neighbours, which exclude each
-        // other, sit near that. Its mean over the slabs and frames, within 4 of its errors of it,
-        // with a 30 % allowance for the angular correlations of packed neighbours.
-        const double random = std::sqrt(std::numbers::pi / 4.0) * t.at(r, "noise_floor");
-        EXPECT_LT(std::fabs(t.at(r, "q6") - random), 0.3 * random + 4.0 * t.at(r, "q6_err"))
-            << "q6 " << t.at(r, "q6") << " ± " << t.at(r, "q6_err") << ", random arrangement " << random;
-        std::printf("plane %zu: q6 %.4f +- %.4f, random arrangement %.4f\n", r, t.at(r, "q6"), t.at(r, "q6_err"), random);
+        // A fluid has no planar order. q6 = |Σ|/B sits on its noise floor, the q6 of the same
+        // slabs' points placed at random (30 % allowance for the packed neighbours' angular
+        // correlations, and 4 errors); the unbiased ψ6² is small against 1 and within 4 errors
+        // plus 0.02 of the random points' (whose bonds are uncorrelated: ~0).
+        EXPECT_LT(std::fabs(t.at(r, "q6") - t.at(r, "q6_random")), 0.3 * t.at(r, "q6_random") + 4.0 * t.at(r, "q6_err"))
+            << "q6 " << t.at(r, "q6") << " ± " << t.at(r, "q6_err") << ", random points " << t.at(r, "q6_random");
+        EXPECT_LT(std::fabs(t.at(r, "psi6_squared") - t.at(r, "psi6_squared_random")),
+                  0.02 + 4.0 * std::hypot(t.at(r, "psi6_squared_err"), t.at(r, "psi6_squared_random_err")))
+            << "psi6^2 " << t.at(r, "psi6_squared") << ", random points " << t.at(r, "psi6_squared_random");
+        EXPECT_LT(std::fabs(t.at(r, "psi6_squared_random")), 4.0 * t.at(r, "psi6_squared_random_err") + 1e-3);
+        // No layering in a fluid at rest: the most significant bin of ρ(y) is a fluctuation.
+        EXPECT_LT(t.at(r, "layering_sigmas"), 5.0);
+        std::printf("plane %zu: q6 %.4f +- %.4f (random points %.4f), psi6^2 %.4f +- %.4f (random %.4f), layering %.2f sigma\n",
+                    r, t.at(r, "q6"), t.at(r, "q6_err"), t.at(r, "q6_random"), t.at(r, "psi6_squared"),
+                    t.at(r, "psi6_squared_err"), t.at(r, "psi6_squared_random"), t.at(r, "layering_sigmas"));
     }
     // g(r) of hard spheres: empty well inside a diameter (slabs are 1 d thick, so some pairs sit
     // closer in projection), a contact peak above 1.

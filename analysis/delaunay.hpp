@@ -1,0 +1,26 @@
+// The neighbours of points in a periodic plane: the edges of its Delaunay triangulation (Qhull).
+//
+// The planar bond order needs the spheres' 2D neighbours in a slab. A distance cut-off in
+// projection also bonds spheres stacked inside the slab and misses or doubles neighbours at
+// densities where the first shell is not sharp; the Delaunay triangulation names each point's
+// natural neighbours at any density. The plane is made periodic by triangulating the points with
+// their eight surrounding images and keeping the edges that touch the primary cell.
+#pragma once
+
+#include <vector>
+
+namespace analysis {
+
+struct PlaneBond {
+    int a = 0, b = 0;           // point indices, a <= b
+    double du = 0.0, dv = 0.0;  // the separation from a to the image of b it is bonded to
+};
+
+// Points (u[k], v[k]) in the plane, periodic in u with period `length` and in v with period
+// `length`; an image one period up in v is moved by `shift` along u (the Lees–Edwards offset of
+// the x–y plane; 0 for the x–z plane). Returns every Delaunay edge of the periodic plane once.
+// Throws InputError when Qhull cannot triangulate the points (fewer than three, or all collinear).
+std::vector<PlaneBond> periodic_delaunay(const std::vector<double>& u, const std::vector<double>& v, double length,
+                                         double shift);
+
+}  // namespace analysis
