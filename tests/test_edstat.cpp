@@ -816,7 +816,9 @@ TEST_F(Edstat, NumpyReadsTheTableByColumnNameAndNumbersAreShortest) {
         "a = numpy.genfromtxt(p, names=True, skip_header=k, delimiter='\\t'); "
         "print(a['psi'][0], a['t'][1], len(a.dtype.names))";
     ASSERT_EQ(run_status("/usr/bin/python3 -c \"" + script + "\" " + quoted(table) + " > " + quoted(out)), 0);
-    EXPECT_EQ(file_bytes(out), "1.0 0.025 16\n");
+    // 18 named columns (t, the scaled time, 7 quantities with errors, the local exponent with its
+    // error) and one jackknife replicate of psi per block: a.h5 has 20.
+    EXPECT_EQ(file_bytes(out), "1.0 0.025 38\n");
     // Shortest round-trip numbers: the lag 0.025 is "0.025", never %.17g's "0.025000000000000001".
     const std::string text = file_bytes(table);
     EXPECT_NE(text.find("\n0.025\t"), std::string::npos);
