@@ -327,7 +327,23 @@ class Study:
                   lambda r: not layered(r),
                   'no 0.05 d bin of $\\rho(y)$ more than 20 % and 5 errors above the mean density')
         rows.append(self.stress_claim())
+        rows.extend(self.experiment_claims())
         return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
+
+    # The paper's experimental findings (a gravity-driven flow of glass beads past a rough wall,
+    # index-matched): no run here models that scene, so each is listed, untested.
+    EXPERIMENT_CLAIMS = (
+        'experiment: $\\psi_{ii}$ decays within about $1/\\dot\\gamma$, $\\psi_{yy}$ faster in the layers by the rough wall',
+        'experiment: sheared $\\psi$ decays faster than the unsheared flow\'s, which turns negative',
+        'experiment: the sheared decay is closer to an exponential than to $t^{-5/2}$, $t^{-7/2}$ or $t^{-15/4}$',
+        'experiment: $q_6$ in the vorticity plane falls from 0.075 by the wall to below 0.03 a few $d$ away; '
+        'about 0.1 in the shear plane',
+        'experiment: layering by the side walls, and sub-diffusive motion across the gradient there',
+    )
+
+    def experiment_claims(self):
+        return [[text, 'no run of this study', 'untestable here: no scene of the experiment (a gravity-driven '
+                 'flow past a rough wall) exists yet', 'the paper\'s Figs. 1, 2 and its text'] for text in self.EXPERIMENT_CLAIMS]
 
     def stress_claim(self):
         """No analytic shear-rate^(3/2) term in the stress: P_xy / shear_rate^2 of the methods preset's
