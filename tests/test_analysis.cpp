@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <functional>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
@@ -275,6 +276,59 @@ TEST(FitCoverage, JackknifeIntervalsCoverTheTruthUnderLagCorrelatedNoise) {
     EXPECT_LT(static_cast<double>(model_covered) / trials, 0.80);
     std::printf("95 %% intervals covering the truth: jackknife %.3f, model %.3f\n", coverage,
                 static_cast<double>(model_covered) / trials);
+}
+
+// The power-law rule on data like the correlator's (ten blocks, lag-correlated noise as above):
+// the local exponent from neighbouring lags, with its jackknife error, is flat for a true power
+// law and rises for an exponential. Over 200 sets each, a power law t^-2 on 0.3 .. 30 (40 lags)
+// must show a power-law range at least 90 % of the time, and an exponential of the same range of
+// values, exp(-t/τ) with τ = 3, at most 10 % of the time (its local exponent t/τ grows tenfold).
+TEST(Fit, PowerLawRangeTellsAPowerLawFromAnExponentialUnderNoise) {
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 43);
+    const int blocks = 10, lags = 40, trials = 200;
+    std::vector<double> t;
+    for (int k = 0; k < lags; ++k) t.push_back(0.3 * std::pow(100.0, static_cast<double>(k) / (lags - 1)));
+    auto found_fraction = [&](const std::function<double(double)>& truth, double relative_noise) {
+        int found = 0;
+        for (int trial = 0; trial < trials; ++trial) {
+            std::vector<std::vector<double>> block(blocks, std::vector<double>(lags));
+            for (auto& curve : block) {
+                double noise = gsl_ran_gaussian(rng, 1.0);
+                for (int k = 0; k < lags; ++k) {
+                    if (k > 0) noise = 0.95 * noise + std::sqrt(1.0 - 0.95 * 0.95) * gsl_ran_gaussian(rng, 1.0);
+                    curve[k] = truth(t[k]) * (1.0 + relative_noise * std::sqrt(blocks) * noise);
+                }
+            }
+            // Local exponents of the pooled mean and of every delete-one mean, and their jackknife error.
+            auto exponent = [&](const std::vector<double>& y, int k) {
+                const int a = std::max(k - 1, 0), b = std::min(k + 1, lags - 1);
+                return -(std::log(std::fabs(y[b])) - std::log(std::fabs(y[a]))) / (std::log(t[b]) - std::log(t[a]));
+            };
+            std::vector<double> mean(lags, 0.0);
+            for (int k = 0; k < lags; ++k)
+                for (int b = 0; b < blocks; ++b) mean[k] += block[b][k] / blocks;
+            std::vector<double> value(lags), error(lags, 0.0);
+            for (int k = 0; k < lags; ++k) value[k] = exponent(mean, k);
+            for (int b = 0; b < blocks; ++b) {
+                std::vector<double> left(lags);
+                for (int k = 0; k < lags; ++k) left[k] = (mean[k] * blocks - block[b][k]) / (blocks - 1);
+                for (int k = 0; k < lags; ++k) error[k] += std::pow(exponent(left, k) - value[k], 2);
+            }
+            for (double& e : error) e = std::sqrt(e * (blocks - 1) / blocks);
+            // The exponent the fit would give: the mean local exponent over the window.
+            double alpha = 0.0;
+            for (const double v : value) alpha += v / lags;
+            found += analysis::flat_range(t, value, error, alpha, blocks - 1, t.front(), t.back()).found;
+        }
+        return static_cast<double>(found) / trials;
+    };
+    const double power = found_fraction([](double x) { return std::pow(x, -2.0); }, 0.01);
+    const double exponential = found_fraction([](double x) { return std::exp(-x / 3.0); }, 0.01);
+    gsl_rng_free(rng);
+    EXPECT_GE(power, 0.90);
+    EXPECT_LE(exponential, 0.10);
+    std::printf("power-law range found: power law %.3f, exponential %.3f\n", power, exponential);
 }
 
 // Student's t at 97.5 %: 12.706 on 1 degree of freedom, 2.262 on 9, 1.960 in the limit (tables).
