@@ -48,19 +48,18 @@ Jackknife::Jackknife(const PooledBlocks& pooled) : all_(block_means(pooled, -1))
         for (int b = 0; b < pooled.blocks; ++b) partial_.push_back(block_means(pooled, b));
 }
 
-Estimate Jackknife::estimate(const std::function<double(const std::vector<double>&)>& f) const {
-    const double all = f(all_);
-    const int n = static_cast<int>(partial_.size());
-    if (n < 2) return {all, std::nan("")};
-    std::vector<double> partial(n);
+double jackknife_error(const std::vector<double>& replicates) {
+    const int n = static_cast<int>(replicates.size());
+    if (n < 2) return std::nan("");
     double mean = 0.0;
-    for (int b = 0; b < n; ++b) {
-        partial[b] = f(partial_[b]);
-        mean += partial[b] / n;
-    }
+    for (const double p : replicates) mean += p / n;
     double var = 0.0;
-    for (const double p : partial) var += (p - mean) * (p - mean);
-    return {all, std::sqrt(var * (n - 1) / n)};
+    for (const double p : replicates) var += (p - mean) * (p - mean);
+    return std::sqrt(var * (n - 1) / n);
+}
+
+Estimate Jackknife::estimate(const std::function<double(const std::vector<double>&)>& f) const {
+    return {f(all_), jackknife_error(replicates(f))};
 }
 
 std::vector<double> Jackknife::replicates(const std::function<double(const std::vector<double>&)>& f) const {

@@ -33,6 +33,10 @@ PooledBlocks pool(const std::vector<RunData>& runs, bool vacf);
 // Σ sum / (particles × origins), indexed [lag][component].
 std::vector<double> block_means(const PooledBlocks& pooled, int left_out);
 
+// The jackknife standard error of an estimate from its B leave-one-out values:
+// sqrt((B − 1)/B Σ (p_b − p̄)²); nan for fewer than two.
+double jackknife_error(const std::vector<double>& replicates);
+
 // The per-lag means of all blocks and of each leave-one-out set, computed once per table.
 class Jackknife {
 public:

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "blocks.hpp"
 #include "run_data.hpp"
 
 namespace analysis {
@@ -156,10 +157,7 @@ DataErrors jackknife_errors(const FitResult& full, const std::vector<double>& t,
     }
     const double quantile = student_t_975(out.degrees_of_freedom);
     for (std::size_t k = 0; k < p; ++k) {
-        double mean = 0.0, spread = 0.0;
-        for (const double v : values[k]) mean += v / static_cast<double>(b);
-        for (const double v : values[k]) spread += (v - mean) * (v - mean);
-        const double error = b >= 2 ? std::sqrt(spread * static_cast<double>(b - 1) / static_cast<double>(b)) : std::nan("");
+        const double error = jackknife_error(values[k]);
         out.errors.push_back(error);
         out.low.push_back(full.values[k] - quantile * error);
         out.high.push_back(full.values[k] + quantile * error);

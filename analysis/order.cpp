@@ -47,8 +47,9 @@ PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>&
     std::complex<double> sum{0.0, 0.0};
     for (const PlaneBond& bond : bonds) sum += std::polar(1.0, 6.0 * std::atan2(bond.dv, bond.du));  // same both ways
     const double b = static_cast<double>(bonds.size());
-    if (bonds.size() < 2) return {std::nan(""), std::nan(""), static_cast<int>(bonds.size())};
-    return {std::abs(sum) / b, (std::norm(sum) - b) / (b * (b - 1.0)), static_cast<int>(bonds.size())};
+    const int points = static_cast<int>(u.size());
+    if (bonds.size() < 2) return {std::nan(""), std::nan(""), static_cast<int>(bonds.size()), points};
+    return {std::abs(sum) / b, (std::norm(sum) - b) / (b * (b - 1.0)), static_cast<int>(bonds.size()), points};
 }
 
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,
@@ -64,7 +65,7 @@ PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const
         const double w = coordinate(p, other);
         v.push_back(w - L * std::floor(w / L));
     }
-    if (u.size() < 3) return {std::nan(""), std::nan(""), 0};
+    if (u.size() < 3) return {std::nan(""), std::nan(""), 0, static_cast<int>(u.size())};
     return plane_order(u, v, L, plane == "xy" ? box.offset : 0.0);
 }
 

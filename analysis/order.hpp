@@ -37,6 +37,7 @@ struct PlanarOrder {
     double q6 = 0.0;
     double psi6_squared = 0.0;
     int bonds = 0;
+    int points = 0;  // the slab's spheres (a periodic triangulation has 3 bonds a point)
 };
 PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>& v, double length, double shift);
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,

@@ -403,9 +403,8 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
                     q6_samples[p].push_back(o.q6);
                     psi6_samples[p].push_back(o.psi6_squared);
                     bond_samples[p].push_back(o.bonds);
-                    // As many random points as the slab holds spheres: a triangulation has about 3 bonds a point.
-                    const int count = static_cast<int>(std::lround(o.bonds / 3.0));
-                    if (count < 3) continue;
+                    // As many random points as the slab holds spheres.
+                    const int count = o.points;
                     std::vector<double> u(count), v(count);
                     for (int k = 0; k < count; ++k) {
                         u[k] = gsl_rng_uniform(rng) * L;
