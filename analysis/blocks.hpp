@@ -16,21 +16,44 @@ struct Estimate {
     double value = 0.0, error = 0.0;
 };
 
+// How the runs of one state point are pooled.
+struct PoolOptions {
+    // Only the fluid's blocks: a production block that ends at or after its run's crystallised_at
+    // (the first crystallisation-watch record above the threshold, crystallisation.hpp) is dropped.
+    // Each block holds the pairs whose later sample lies in it, so a kept block saw only the fluid.
+    bool fluid_only = false;
+    // The jackknife leaves out one run at a time (errors across independent replicas) instead of
+    // one block at a time.
+    bool jackknife_runs = false;
+};
+
 // Block sums of one kind of correlation, pooled over runs.
 struct PooledBlocks {
     int blocks = 0, components = 0;
     std::vector<double> lag;
     std::vector<double> sum;      // [block][lag][component]
     std::vector<double> origins;  // [block][lag]
+    std::vector<int> group;       // [block]: what the jackknife leaves out with it (its index, or its run's)
+    int groups = 0;
     double particles = 0.0;
+    // Per input: the file name, its blocks kept and its blocks in all (for the table's notes).
+    struct Kept {
+        std::string run;
+        int kept = 0, blocks = 0;
+    };
+    std::vector<Kept> kept;
     std::size_t lags() const { return lag.size(); }
 };
 
-// Throws InputError naming the file when the runs do not share the state point and lag grid.
-PooledBlocks pool(const std::vector<RunData>& runs, bool vacf);
+// Throws InputError naming the file when the runs do not share the state point and lag grid, when
+// a run lacks the block records fluid_only needs, or when no block is left.
+PooledBlocks pool(const std::vector<RunData>& runs, bool vacf, const PoolOptions& options = {});
 
-// The totals of every block but `left_out` (or of all blocks when left_out < 0): per-lag means
-// Σ sum / (particles × origins), indexed [lag][component].
+// The blocks a fluid-only pool keeps of one run: those ending before its crystallised_at.
+std::vector<bool> fluid_blocks(const RunData& run, int blocks);
+
+// The totals of every block outside jackknife group `left_out` (of all blocks when left_out < 0):
+// per-lag means Σ sum / (particles × origins), indexed [lag][component].
 std::vector<double> block_means(const PooledBlocks& pooled, int left_out);
 
 // The jackknife standard error of an estimate from its B leave-one-out values:
@@ -53,7 +76,7 @@ private:
     std::vector<std::vector<double>> partial_;
 };
 
-// The lags at which every block has origins (so every leave-one-out estimate exists).
+// The lags at which every jackknife group has origins (so every leave-one-out estimate exists).
 std::vector<std::size_t> complete_lags(const PooledBlocks& pooled);
 
 }  // namespace analysis

@@ -29,6 +29,8 @@ struct Options {
     std::string fit_input, fit_column, fit_model = "power", fit_window, fit_x = "t";
     bool fit_auto = false, fit_abs = false;
     double fit_below = INFINITY;
+    analysis::PoolOptions pool;
+    std::string jackknife = "blocks";
 };
 
 void add_run_commands(CLI::App& app, Options& o) {
@@ -42,6 +44,16 @@ void add_run_commands(CLI::App& app, Options& o) {
         sub->add_option("runs", o.inputs, "run files")->required();
         sub->add_option("-o,--output", o.output, "the table to write ('-': standard output)")->required();
     }
+    for (const char* name : {"vacf", "msd", "q6"})
+        app.get_subcommand(name)->add_flag("--fluid-only", o.pool.fluid_only,
+                                           "only what each run saw before it crystallised: production blocks (snapshots "
+                                           "for q6) ending before its crystallised_at");
+    for (const char* name : {"vacf", "msd"})
+        app.get_subcommand(name)
+            ->add_option("--jackknife", o.jackknife,
+                         "blocks: leave out one production block at a time (default); runs: one run at a time "
+                         "(errors across independent replicas)")
+            ->check(CLI::IsMember({"blocks", "runs"}));
     app.get_subcommand("q6")->add_option("--gr", o.gr_output, "also write the slabs' 2D g(r) to this table ('-': standard output)");
     app.get_subcommand("summary")->add_flag("--no-wall-clock", o.no_wall_clock,
                                             "leave out collisions_per_s and wall_s, so identical runs give identical bytes");
@@ -134,7 +146,7 @@ void run_fit(const Options& o) {
 
 void run_q6(const Options& o) {
     analysis::Table gr;
-    const analysis::Table table = analysis::q6_table(o.inputs, o.command, o.gr_given ? &gr : nullptr);
+    const analysis::Table table = analysis::q6_table(o.inputs, o.command, o.gr_given ? &gr : nullptr, o.pool.fluid_only);
     analysis::write_table(o.output, table);
     if (o.gr_given) analysis::write_table(o.gr_output, gr);
 }
@@ -142,8 +154,10 @@ void run_q6(const Options& o) {
 void run_reduction(const Options& o, bool vacf, bool msd) {
     std::vector<analysis::RunData> runs;
     for (const auto& path : o.inputs) runs.push_back(analysis::read_run(path, vacf, msd));
-    const analysis::Table table = vacf  ? analysis::vacf_table(runs, o.command)
-                                  : msd ? analysis::msd_table(runs, o.command)
+    analysis::PoolOptions pool = o.pool;
+    pool.jackknife_runs = o.jackknife == "runs";
+    const analysis::Table table = vacf  ? analysis::vacf_table(runs, o.command, pool)
+                                  : msd ? analysis::msd_table(runs, o.command, pool)
                                         : analysis::summary_table(runs, o.command, !o.no_wall_clock);
     analysis::write_table(o.output, table);
 }

@@ -5,6 +5,7 @@
 
 #include <gsl/gsl_rng.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -24,7 +25,8 @@ double enskog_mean_free_time(double packing_fraction, double temperature) {
 
 namespace {
 
-std::vector<std::string> header(const std::vector<RunData>& runs, const std::string& command, const std::string& what) {
+std::vector<std::string> header(const std::vector<RunData>& runs, const std::string& command, const std::string& what,
+                                const PooledBlocks& pooled, const PoolOptions& options) {
     std::vector<std::string> notes = {command, what};
     const StatePoint& s = runs.front().state;
     notes.push_back("state point: N = " + std::to_string(s.particles) + ", phi = " + format_number(s.packing_fraction) +
@@ -32,7 +34,22 @@ std::vector<std::string> header(const std::vector<RunData>& runs, const std::str
     for (const RunData& run : runs)
         notes.push_back("input: " + std::filesystem::path(run.path).filename().string() + " seed " +
                         std::to_string(run.state.seed) + " config sha256 " + run.config_sha256);
-    notes.push_back("errors: delete-one-block jackknife over the production blocks of all inputs");
+    if (options.fluid_only) {
+        std::string kept;
+        int blocks = 0;
+        for (const PooledBlocks::Kept& k : pooled.kept) {
+            kept += (kept.empty() ? "" : ", ") + k.run + " " + std::to_string(k.kept) + " of " + std::to_string(k.blocks);
+            blocks += k.blocks;
+        }
+        notes.push_back("fluid blocks only: a block ending at or after its run's crystallised_at (the first solid-fraction "
+                        "record above " + format_number(crystallised_solid_fraction) + ") is dropped; kept " +
+                        std::to_string(pooled.blocks) + " of " + std::to_string(blocks) + ": " + kept);
+    }
+    notes.push_back(options.jackknife_runs
+                        ? "errors: delete-one-run jackknife over the " + std::to_string(pooled.groups) +
+                              " inputs with blocks (independent replicas)"
+                        : "errors: delete-one-block jackknife over the " + std::to_string(pooled.blocks) +
+                              " production blocks of all inputs");
     return notes;
 }
 
@@ -53,9 +70,9 @@ struct TableStart {
 };
 
 TableStart start_table(const std::vector<RunData>& runs, const std::string& command, bool vacf,
-                       const std::string& definitions) {
-    TableStart s{pool(runs, vacf), {}, 0.0};
-    s.table.notes = header(runs, command, definitions);
+                       const std::string& definitions, const PoolOptions& options) {
+    TableStart s{pool(runs, vacf, options), {}, 0.0};
+    s.table.notes = header(runs, command, definitions, s.pooled, options);
     const auto [scaled, scale] = time_scale(runs);
     s.table.columns = {{"t", "tau"}, scaled};
     s.scale = scale;
@@ -64,13 +81,14 @@ TableStart start_table(const std::vector<RunData>& runs, const std::string& comm
 
 }  // namespace
 
-Table vacf_table(const std::vector<RunData>& runs, const std::string& command) {
+Table vacf_table(const std::vector<RunData>& runs, const std::string& command, const PoolOptions& options) {
     auto [pooled, table, scale] =
         start_table(runs, command, true,
                     "psi_ab(t) = <du_a(t0+t) du_b(t0)> / <du_a(t0) du_b(t0)>, du the velocity less the mean flow; "
-                    "psi isotropic (trace), psi_xz the x-z average; corr = trace / 3, unnormalised");
-    table.notes.push_back("psi_exponent = -d ln|psi| / d ln t from the lags either side; psi_jk<b>: psi with block b "
-                          "left out (the jackknife replicates a fit refits for its errors)");
+                    "psi isotropic (trace), psi_xz the x-z average; corr = trace / 3, unnormalised",
+                    options);
+    table.notes.push_back("psi_exponent = -d ln|psi| / d ln t from the lags either side; psi_jk<b>: psi with jackknife "
+                          "group b (a block, or a run) left out (the jackknife replicates a fit refits for its errors)");
     const Jackknife jackknife(pooled);
     for (const char* name : {"psi", "psi_xx", "psi_yy", "psi_zz", "psi_xy", "psi_xz", "corr", "psi_exponent"}) {
         table.columns.push_back({name, std::string(name) == "corr" ? "d^2/tau^2" : "1"});
@@ -122,11 +140,12 @@ Table vacf_table(const std::vector<RunData>& runs, const std::string& command) {
     return table;
 }
 
-Table msd_table(const std::vector<RunData>& runs, const std::string& command) {
+Table msd_table(const std::vector<RunData>& runs, const std::string& command, const PoolOptions& options) {
     auto [pooled, table, scale] =
         start_table(runs, command, false,
                     "MSD_x of the affine-free displacement (integral of du_x dt), MSD_y and MSD_z of the unwrapped "
-                    "positions; slope = d ln MSD / d ln t from the neighbouring lags");
+                    "positions; slope = d ln MSD / d ln t from the neighbouring lags",
+                    options);
     const Jackknife jackknife(pooled);
     for (const char* axis : {"x", "y", "z"}) {
         table.columns.push_back({std::string("msd_") + axis, "d^2"});
@@ -218,6 +237,18 @@ double profile_deviation(const std::vector<double>& positions, const std::vector
     return filled > 0 ? std::sqrt(square / filled) : std::nan("");
 }
 
+namespace {
+
+// The production blocks of a run that a fluid-only pool keeps; NaN for a file without block records.
+double fluid_block_count(const RunData& run) {
+    const std::size_t blocks = run.totals.block_end_time.size();
+    if (blocks == 0) return std::nan("");
+    const std::vector<bool> keep = fluid_blocks(run, static_cast<int>(blocks));
+    return static_cast<double>(std::count(keep.begin(), keep.end(), true));
+}
+
+}  // namespace
+
 Table summary_table(const std::vector<RunData>& runs, const std::string& command, bool wall_clock) {
     Table table;
     table.notes = {command,
@@ -227,7 +258,8 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                    "solid_fraction_max = the largest fraction of solid-like spheres (ten Wolde-Frenkel: q6.q6 > 0.7 "
                    "on >= 7 bonds below 1.4 d) among the crystallisation watch's records from the start of "
                    "production on; crystallised_at = the time of its first record, from t = 0 on, above " +
-                       format_number(crystallised_solid_fraction) + " (nan: none; an FCC start reads 0); "
+                       format_number(crystallised_solid_fraction) + " (nan: none; an FCC start reads 0); fluid_blocks = the production blocks ending before it "
+                   "(what a fluid-only pool keeps; nan without block records); "
                    "Pxy_err from the thermo series: the scatter of 10 batch means over sqrt(10); "
                    "density_contrast = std/mean of the sphere count in 10 slabs across y of the final state "
                    "(clustering), beside density_contrast_random = sqrt(9/N) of a uniform random arrangement; "
@@ -240,7 +272,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                      {"Z", "1"},          {"Z_CS", "1"},        {"Pxx", "m/(d tau^2)"}, {"Pyy", "m/(d tau^2)"},
                      {"Pzz", "m/(d tau^2)"}, {"Pxy", "m/(d tau^2)"}, {"Pxy_err", "m/(d tau^2)"}, {"collision_rate", "1/tau"},
                      {"mean_free_time", "tau"}, {"mean_free_time_enskog", "tau"}, {"D", "d^2/tau"}, {"Q6", "1"},
-                     {"crystallised", "1"}, {"solid_fraction_max", "1"}, {"crystallised_at", "tau"}, {"overlaps", "1"}, {"max_overlap", "d"}, {"density_contrast", "1"},
+                     {"crystallised", "1"}, {"solid_fraction_max", "1"}, {"crystallised_at", "tau"}, {"fluid_blocks", "1"}, {"overlaps", "1"}, {"max_overlap", "d"}, {"density_contrast", "1"},
                      {"density_contrast_random", "1"}, {"profile_deviation", "d/tau"},
                      {"profile_deviation_random", "d/tau"}, {"collisions_per_s", "1/s"}, {"wall_s", "s"}};
     for (const RunData& run : runs) {
@@ -269,7 +301,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               t.pressure[1], t.pressure_xy_error, t.collision_frequency, 1.0 / t.collision_frequency,
                               enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
                               q6 > crystallised_q6 ? 1.0 : 0.0, watch.production_max, watch.crystallised_at,
-                              static_cast<double>(t.overlaps), t.max_overlap,
+                              fluid_block_count(run), static_cast<double>(t.overlaps), t.max_overlap,
                               density_contrast(t.final_positions, t.box_length),
                               std::sqrt(9.0 / static_cast<double>(s.particles)),
                               profile_deviation(t.final_positions, t.final_velocities, t.box_length, s.shear_rate),
@@ -359,7 +391,7 @@ void require_state_point_of(const Frames& frames, const StatePoint& first, const
 
 }  // namespace
 
-Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr) {
+Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr, bool fluid_only) {
     if (paths.empty()) throw InputError("no run files given");
     constexpr double thickness = 1.0, cutoff = 1.4, bin = 0.05, profile_bin = 0.05;
     constexpr int bins = 80;
@@ -370,7 +402,7 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
                      {"layering_peak_y", "d"}, {"layering_sigmas", "1"}};
     std::vector<double> global, crystal;
     std::vector<double> g_xz(bins, 0.0), g_xy(bins, 0.0);
-    int frames_seen = 0;
+    int frames_seen = 0, frames_stored = 0;
     std::vector<std::vector<double>> q6_samples(2), bond_samples(2), psi6_samples(2), random_q6(2), random_psi6(2);
     // The floor of both estimators, measured: the same slabs with their points placed uniformly at
     // random (a disordered arrangement of the same density), from a fixed seed.
@@ -389,7 +421,12 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
         const int slabs = static_cast<int>(std::floor(L / thickness));
         std::vector<double> centres;
         for (int s = 0; s < slabs; ++s) centres.push_back((s + 0.5) * L / slabs);
+        // With fluid_only, the snapshots taken before the run crystallised (as vacf's blocks).
+        const double crystallised_at =
+            fluid_only ? crystallisation(solid_fraction_series(read_run(path, false, false))).crystallised_at : std::nan("");
+        frames_stored += static_cast<int>(frames.positions.size());
         for (std::size_t f = 0; f < frames.positions.size(); ++f) {
+            if (frames.times[f] >= crystallised_at) continue;
             const auto& flat = frames.positions[f];
             std::vector<Point> points(flat.size() / 3);
             for (std::size_t i = 0; i < points.size(); ++i) points[i] = {flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]};
@@ -430,7 +467,8 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
         }
     }
     gsl_rng_free(rng);
-    if (frames_seen == 0) throw InputError(paths.front() + ": no snapshots");
+    if (frames_seen == 0)
+        throw InputError(paths.front() + (fluid_only ? ": no snapshot before the run crystallised" : ": no snapshots"));
     // Layering: the bin of ρ(y) that stands most errors above the mean density (errors from the
     // scatter over snapshots), its height ρ/ρ̄ − 1 and where it is.
     double peak = std::nan(""), peak_err = std::nan(""), peak_y = std::nan(""), peak_sigmas = std::nan("");
@@ -473,6 +511,9 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
                    "crystal-like fraction (ten Wolde-Frenkel: q6.q6 > 0.7 on >= 7 bonds) = " + format_number(fraction) +
                        " +- " + format_number(fraction_err)};
     for (const std::string& path : paths) table.notes.push_back("input: " + std::filesystem::path(path).filename().string());
+    if (fluid_only)
+        table.notes.push_back("fluid snapshots only: those taken before their run's crystallised_at; used " +
+                              std::to_string(frames_seen) + " of " + std::to_string(frames_stored));
     for (int p = 0; p < 2; ++p) {
         const auto [q, q_err] = mean_error(q6_samples[p]);
         const auto [bonds, bonds_err] = mean_error(bond_samples[p]);

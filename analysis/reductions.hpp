@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks.hpp"
 #include "fit.hpp"
 #include "run_data.hpp"
 #include "table.hpp"
@@ -15,10 +16,10 @@ double enskog_mean_free_time(double packing_fraction, double temperature);
 
 // ψ_xx, ψ_yy, ψ_zz, ψ_xy, the isotropic ψ, the x–z average ψ_xz and the raw isotropic correlation,
 // each with its jackknife error; time in τ and scaled (γ̇t under shear, t/t_E at rest).
-Table vacf_table(const std::vector<RunData>& runs, const std::string& command);
+Table vacf_table(const std::vector<RunData>& runs, const std::string& command, const PoolOptions& options = {});
 
 // MSD_x (affine-free), MSD_y, MSD_z with errors, and the local slopes d ln MSD / d ln t.
-Table msd_table(const std::vector<RunData>& runs, const std::string& command);
+Table msd_table(const std::vector<RunData>& runs, const std::string& command, const PoolOptions& options = {});
 
 // Global Q6 above which a run's final state counts as crystallised (FCC 0.575, a fluid of 500 ~0.03).
 inline constexpr double crystallised_q6 = 0.2;
@@ -35,7 +36,7 @@ Table fit_table(const FitResult& fit, const FitErrors& errors, const std::string
 // Planar q6 in the vorticity (x–z) and shear (x–y) planes over all slabs of thickness 1 d and all
 // snapshots of the runs, with the noise floor 1/√bonds; the header adds the global Q6 and the
 // crystal-like fraction over the snapshots. `gr` receives the slabs' 2D g(r) for both planes.
-Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr);
+Table q6_table(const std::vector<std::string>& paths, const std::string& command, Table* gr, bool fluid_only = false);
 
 // One row per run, in the order of DESIGN.md's summary columns.
 // std/mean of the sphere count in 10 slabs across y (positions [N][3]); sqrt(9/N) for random spheres.

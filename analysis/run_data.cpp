@@ -146,6 +146,8 @@ RunTotals read_totals(hid_t file, const StatePoint& state, const std::string& pa
     t.box_length = edges[edges.size() - 9];
     t.final_offset = edges[edges.size() - 6];  // row (offset, L, 0) of the last frame
     t.solid_fraction = read_solid_fraction(file, path);
+    if (h5::exists(file, "/results/solid_fraction_block"))
+        t.block_end_time = h5::read_doubles(file, "/results/solid_fraction_block/time");
     return t;
 }
 

@@ -53,6 +53,9 @@ struct RunTotals {
     std::vector<double> final_velocities;  // the last frame, [N][3], lab frame
     double box_length = 0.0, final_offset = 0.0;
     SolidFractionSeries solid_fraction;
+    // The time (τ) at which each production block ended (/results/solid_fraction_block/time);
+    // empty for a run file of an engine before the watch.
+    std::vector<double> block_end_time;
 };
 
 struct RunData {

@@ -126,6 +126,94 @@ TEST(Analysis, PoolingRefusesAnotherStatePoint) {
 
 namespace {
 
+// A run of `blocks` blocks, one lag: block b has mean `values[b]` over 100 origins and ends at
+// time b + 1; the crystallisation watch reads 0 until `crystal_from`, then 0.5.
+analysis::RunData watched_run(const std::vector<double>& values, double crystal_from, const std::string& path) {
+    analysis::RunData run;
+    run.path = path;
+    run.state.particles = 1;
+    run.msd.components = 3;
+    run.msd.lag = {1.0};
+    run.msd.lag_steps = {1};
+    run.msd.blocks = static_cast<int>(values.size());
+    auto& series = run.totals.solid_fraction;
+    series.present = true;
+    for (std::size_t b = 0; b < values.size(); ++b) {
+        run.msd.sum.insert(run.msd.sum.end(), {100 * values[b], 100 * values[b], 100 * values[b]});
+        run.msd.origins.push_back(100);
+        const double end = static_cast<double>(b + 1);
+        run.totals.block_end_time.push_back(end);
+        series.step.push_back(static_cast<std::int64_t>(b + 1));
+        series.time.push_back(end);
+        series.value.push_back(end >= crystal_from ? 0.5 : 0.0);
+    }
+    return run;
+}
+
+double pooled_mean(const PooledBlocks& pooled) { return analysis::block_means(pooled, -1)[0]; }
+
+}  // namespace
+
+// Fluid-only pooling keeps exactly the blocks that end before the first record above the
+// threshold: here blocks ending at 1, 2, 3 of a run that crystallised at 4 (values 1, 2, 3 kept;
+// the crystal's 10s dropped), and every block of a run that never did.
+TEST(Analysis, FluidOnlyPoolingDropsTheBlocksAfterCrystallisation) {
+    const auto a = watched_run({1, 2, 3, 10, 10}, 4.0, "a.h5");
+    const auto b = watched_run({4, 5}, INFINITY, "b.h5");
+    const PooledBlocks all = analysis::pool({a, b}, false);
+    EXPECT_EQ(all.blocks, 7);
+    const PooledBlocks fluid = analysis::pool({a, b}, false, {.fluid_only = true});
+    ASSERT_EQ(fluid.blocks, 5);
+    EXPECT_DOUBLE_EQ(pooled_mean(fluid), (1 + 2 + 3 + 4 + 5) / 5.0);
+    ASSERT_EQ(fluid.kept.size(), 2u);
+    EXPECT_EQ(fluid.kept[0].kept, 3);
+    EXPECT_EQ(fluid.kept[0].blocks, 5);
+    EXPECT_EQ(fluid.kept[1].kept, 2);
+    // A record above the threshold inside block 2 (at 1.5) drops block 2 and all after it.
+    auto mid = watched_run({1, 2, 3}, INFINITY, "mid.h5");
+    mid.totals.solid_fraction.time.insert(mid.totals.solid_fraction.time.begin() + 1, 1.5);
+    mid.totals.solid_fraction.step.insert(mid.totals.solid_fraction.step.begin() + 1, 1);
+    mid.totals.solid_fraction.value.insert(mid.totals.solid_fraction.value.begin() + 1, 0.3);
+    EXPECT_EQ(analysis::pool({mid}, false, {.fluid_only = true}).blocks, 1);
+    EXPECT_EQ(analysis::fluid_blocks(mid, 3), (std::vector<bool>{true, false, false}));
+}
+
+TEST(Analysis, FluidOnlyPoolingRefusesARunWithoutFluidBlocksOrBlockRecords) {
+    const auto crystal = watched_run({1, 2}, 0.0, "crystal.h5");
+    EXPECT_THROW(analysis::pool({crystal}, false, {.fluid_only = true}), analysis::InputError);
+    auto old = watched_run({1, 2}, INFINITY, "old.h5");
+    old.totals.block_end_time.clear();
+    try {
+        analysis::pool({old}, false, {.fluid_only = true});
+        FAIL() << "a run without block records cannot be pooled fluid-only";
+    } catch (const analysis::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("old.h5"), std::string::npos) << e.what();
+    }
+}
+
+// Delete-one-run errors: for runs of equal weight the jackknife of the pooled mean is the standard
+// error of the run means, sqrt(sum (m_r - m)^2 / (R (R - 1))). The blocks inside each run agree
+// here (1, 1 / 3, 3 / 8, 8: perfectly correlated within a run), so the delete-one-block error,
+// which counts six independent blocks, is smaller: sqrt(52 / 30) against sqrt(26 / 6).
+TEST(Analysis, DeleteOneRunJackknifeGivesTheErrorAcrossRuns) {
+    const std::vector<analysis::RunData> runs = {watched_run({1, 1}, INFINITY, "r1.h5"),
+                                                 watched_run({3, 3}, INFINITY, "r2.h5"),
+                                                 watched_run({8, 8}, INFINITY, "r3.h5")};
+    auto mean_of = [](const std::vector<double>& m) { return m[0]; };
+    const PooledBlocks by_run = analysis::pool(runs, false, {.jackknife_runs = true});
+    EXPECT_EQ(by_run.groups, 3);
+    const analysis::Estimate e = analysis::Jackknife(by_run).estimate(mean_of);
+    EXPECT_DOUBLE_EQ(e.value, 4.0);
+    EXPECT_NEAR(e.error, std::sqrt(26.0 / 6.0), 1e-12);
+    const PooledBlocks by_block = analysis::pool(runs, false);
+    EXPECT_EQ(by_block.groups, 6);
+    EXPECT_NEAR(analysis::Jackknife(by_block).estimate(mean_of).error, std::sqrt(52.0 / 30.0), 1e-12);
+    // One run with blocks is too few for errors across runs.
+    EXPECT_THROW(analysis::pool({runs[0]}, false, {.jackknife_runs = true}), analysis::InputError);
+}
+
+namespace {
+
 std::vector<analysis::Point> fcc(int k, double a) {
     std::vector<analysis::Point> out;
     const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
