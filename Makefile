@@ -142,17 +142,22 @@ include $(P)/preset.mk
 $(P)/preset.mk: $(PRESET_SOURCES)
 endif
 
-# Runs whose failure is a result (a sweep with outcomes = true) are recorded, not analysed.
-ANALYSED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_RUNS))
-RUNS := $(ANALYSED:%=$(P)/runs/%.h5)
+# Tables are made per state point (a set): a run, or the replicas of a run with `replicas = K`,
+# pooled. Runs whose failure is a result (a sweep with outcomes = true) are recorded, not analysed.
+ANALYSED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_SETS))
+members = $(or $(PRESET_MEMBERS_$(1)),$(1))
+set_runs = $(patsubst %,runs/%.h5,$(call members,$(1)))
+RUNS := $(foreach set,$(ANALYSED),$(addprefix $(P)/,$(call set_runs,$(set))))
 SHEARED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_SHEARED))
-ELASTIC := $(filter-out $(PRESET_SHEARED) $(PRESET_OUTCOME_RUNS),$(PRESET_RUNS))
+ELASTIC := $(filter-out $(PRESET_SHEARED) $(PRESET_OUTCOME_RUNS),$(PRESET_SETS))
 OUTCOMES := $(PRESET_OUTCOME_RUNS:%=$(P)/outcomes/%.txt)
+# How a set is pooled (the preset's fluid_only and jackknife keys).
+pool_flags = $(if $(filter $(1),$(PRESET_FLUID_ONLY)),--fluid-only) $(if $(filter $(1),$(PRESET_JACKKNIFE_RUNS)),--jackknife runs)
 
 # A config (or the ladder list) someone deleted is written again from the preset.
 $(P)/configs/%.toml: | $(P)/preset.mk
 	$(EDPRESET) $(PRESET_FILE) $(P)
-$(P)/ladders.tsv: | $(P)/preset.mk
+$(P)/ladders.tsv $(P)/sets.tsv: | $(P)/preset.mk
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # ---------------------------------------------------------------- runs
@@ -185,17 +190,19 @@ $(OUTCOMES): $(P)/outcomes/%.txt: $(P)/configs/%.toml $(EDSIM)
 # where the output directory is.
 STAT = cd $(P) && $(abspath $(EDSTAT))
 
-$(P)/tables/vacf-%.tsv: $(P)/runs/%.h5 $(EDSTAT)
+# A set's tables read every run of the set (secondary expansion finds them from the stem).
+.SECONDEXPANSION:
+$(P)/tables/vacf-%.tsv: $$(addprefix $(P)/,$$(call set_runs,$$*)) $(EDSTAT)
 	@mkdir -p $(@D)
-	$(STAT) vacf runs/$*.h5 -o tables/vacf-$*.tsv
+	$(STAT) vacf $(call set_runs,$*) $(call pool_flags,$*) -o tables/vacf-$*.tsv
 
-$(P)/tables/msd-%.tsv: $(P)/runs/%.h5 $(EDSTAT)
+$(P)/tables/msd-%.tsv: $$(addprefix $(P)/,$$(call set_runs,$$*)) $(EDSTAT)
 	@mkdir -p $(@D)
-	$(STAT) msd runs/$*.h5 -o tables/msd-$*.tsv
+	$(STAT) msd $(call set_runs,$*) $(call pool_flags,$*) -o tables/msd-$*.tsv
 
-$(P)/tables/q6-%.tsv: $(P)/runs/%.h5 $(EDSTAT)
+$(P)/tables/q6-%.tsv: $$(addprefix $(P)/,$$(call set_runs,$$*)) $(EDSTAT)
 	@mkdir -p $(@D)
-	$(STAT) q6 runs/$*.h5 -o tables/q6-$*.tsv
+	$(STAT) q6 $(call set_runs,$*) $(if $(filter $*,$(PRESET_FLUID_ONLY)),--fluid-only) -o tables/q6-$*.tsv
 
 $(P)/tables/summary.tsv: $(RUNS) $(EDSTAT)
 	@mkdir -p $(@D)
@@ -250,7 +257,10 @@ FIGURE_TABLES_fig4 = $(PRESET_FIGURE_fig4:%=$(P)/tables/msd-%.tsv)
 FIGURE_TABLES_components = $(PRESET_FIGURE_components:%=$(P)/tables/vacf-%.tsv)
 # The local exponent of psi, at rest and sheared side by side.
 FIGURE_TABLES_exponents = $(PRESET_FIGURE_exponents:%=$(P)/tables/vacf-%.tsv)
-# The disordered against the FCC start: drawn as Fig. 3a is.
+# The paper's protocol at phi >= 0.5 (crystals from FCC), and the methods' disordered against FCC
+# start: drawn as Fig. 3a is.
+FIGURE_TABLES_fig3a_protocol = $(PRESET_FIGURE_fig3a_protocol:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3a_protocol:%=$(P)/tables/fit-tail-%.tsv)
+FIGURE_SCRIPT_fig3a_protocol = fig3a
 FIGURE_TABLES_starts = $(PRESET_FIGURE_starts:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_starts:%=$(P)/tables/fit-tail-%.tsv)
 FIGURE_SCRIPT_starts = fig3a
 FIGURE_TABLES_stability = $(P)/tables/stability.tsv
@@ -276,8 +286,8 @@ REPORT_DATE ?= 1767225600
 METHODS := $(OUT)/methods
 METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METHODS)/tables/summary.tsv \
                     $(METHODS)/tables/cost_error.tsv $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf \
-                    $(METHODS)/figures/cost_error.pdf $(METHODS)/ladders.tsv)
-$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(METHODS_INPUTS)
+                    $(METHODS)/figures/cost_error.pdf $(METHODS)/ladders.tsv $(METHODS)/sets.tsv)
+$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv $(METHODS_INPUTS)
 	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),$(METHODS))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pandoc report.filled.md --columns=150 --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf

@@ -66,7 +66,10 @@ class Methods:
         """`study`: the report's own preset, whose protocol the sections compare the methods runs with."""
         first = study.configs[study.runs[0]]
         self.study_n = first['system']['particles']
-        self.study_production = first['run']['production']
+        # The production of one state point: its replicas pooled.
+        self.study_production = first['run']['production'] * len(study.members[study.runs[0]])
+        fluid = [r for r in study.runs if r in study.fluid_only]
+        self.fluid_n = study.configs[fluid[0]]['system']['particles'] if fluid else None
         self.msd_reach = min((max(study.msd[r].column('shear_strain')) for r in study.sheared), default=float('nan'))
         self.dir = Path(directory)
         tables = self.dir / 'tables'
@@ -168,7 +171,8 @@ class Methods:
                 f'{self.study_n}:\n\n' + table +
                 f'\n\nThe two correlators at equal length (N = {correlator_n}; the exact one keeps every origin up to '
                 'its last lag, the multiple-tau one block-averages its upper levels):\n\n' + correlator_table(all_rows) +
-                f'\n\nThis report\'s runs (N = {self.study_n}, {number(self.study_production)} collisions per particle) '
+                f'\n\nThis report\'s state points (N = {self.study_n}, {number(self.study_production)} collisions per particle '
+                'pooled over their seeds) '
                 + self.study_on_ladder(study_longest))
 
     def study_on_ladder(self, study_longest):
@@ -206,7 +210,10 @@ class Methods:
         sheared_q = next((r['quantity'] for r in rows if r['case'] == 'sheared' and r['quantity'].startswith('psi')), None)
         elastic_q = next((r['quantity'] for r in rows if r['case'] == 'elastic' and r['quantity'].startswith('psi')), None)
         table = [
-            ['3a (elastic $\\psi$)', f'smooth elastic spheres, N = {self.study_n}, FCC start',
+            ['3a (elastic $\\psi$)', (f'smooth elastic spheres, the metastable fluid: N = {self.fluid_n}, compressed '
+                                      f'starts, blocks before crystallisation only; the paper\'s FCC protocol at '
+                                      f'N = {self.study_n} beside it' if self.fluid_n else
+                                      f'smooth elastic spheres, N = {self.study_n}, FCC start'),
              finite_size(elastic_q) + '; the tail past the sound crossing time of the box is cut off at any N this size'],
             ['3b, components (sheared $\\psi$)', f'smooth spheres, e = 0.9, Lees–Edwards, N = {self.study_n}, no TC',
              finite_size(sheared_q) + '; ' + ('TC needed at the paper\'s state points' if tc_needed else

@@ -3,7 +3,8 @@
 //
 // A preset is TOML: `[defaults]` holds config sections shared by every run, `[runs.<name>]` the
 // settings in which a run differs, `[figures]` the runs each figure reads, `[fits]` the windows of
-// the fits of psi's tail, `[sweeps]` grids of runs, `report = false` for a preset whose results
+// the fits of psi's tail (a run with `replicas = K` stands for K seeds pooled under its name,
+// see SetOptions), `[sweeps]` grids of runs, `report = false` for a preset whose results
 // another preset's report shows, and `base` optionally names a preset (relative to this one) that
 // this one is laid over, key by key. A run's config is the defaults with the run's settings laid
 // over them. Everything is checked before anything is written; every string that reaches the
@@ -38,7 +39,62 @@ struct ListedRun {
     std::string name;
     toml::table settings;
     std::string source;
+    std::string set;  // the state point's name: the run's own, or that of the run it replicates
 };
+
+// How a run of [runs] is pooled: `replicas = K` makes it K runs <name>-r<k> (k = 1 .. K, zero
+// padded to K's width) of seeds seed·1000 + k, whose tables are pooled under <name>;
+// `fluid_only = true` pools only what each run saw before it crystallised; `jackknife = "runs"`
+// takes errors across the runs (replicas) instead of across blocks.
+struct SetOptions {
+    int replicas = 0;  // 0: the run stands for itself
+    bool fluid_only = false, jackknife_runs = false;
+};
+
+// Takes the pooling keys out of a run's settings (what is left are config sections).
+SetOptions take_set_options(toml::table& settings, const std::string& where) {
+    SetOptions o;
+    if (settings.contains("replicas")) {
+        const auto k = settings["replicas"].value<std::int64_t>();
+        if (!settings["replicas"].is_integer() || !k || *k < 2 || *k > 999)
+            throw PresetError(where + ".replicas must be a whole number in 2 .. 999 (independent seeds of the run)");
+        o.replicas = static_cast<int>(*k);
+    }
+    if (settings.contains("fluid_only")) {
+        if (!settings["fluid_only"].is_boolean()) throw PresetError(where + ".fluid_only must be true or false");
+        o.fluid_only = settings["fluid_only"].value_or(false);
+    }
+    if (settings.contains("jackknife")) {
+        const auto mode = settings["jackknife"].value<std::string>();
+        if (!mode || (*mode != "blocks" && *mode != "runs"))
+            throw PresetError(where + ".jackknife must be \"blocks\" or \"runs\" (what the error jackknife leaves out)");
+        o.jackknife_runs = *mode == "runs";
+    }
+    for (const char* key : {"replicas", "fluid_only", "jackknife"}) settings.erase(key);
+    return o;
+}
+
+// The runs of a run with replicas: its settings, each with the replica's seed and name.
+std::vector<ListedRun> replicate(const std::string& run, const toml::table& settings, int replicas,
+                                 const toml::table* defaults, const std::string& where) {
+    const auto own = settings["run"]["seed"].value<std::int64_t>();
+    const auto seed = own ? own : defaults ? (*defaults)["run"]["seed"].value<std::int64_t>() : std::nullopt;
+    constexpr std::int64_t largest_seed = 4294967295;  // edsim's run.seed range
+    if (!seed || *seed < 0 || *seed * 1000 + replicas > largest_seed)
+        throw PresetError(where + ".replicas needs run.seed, a whole number in 0 .. " +
+                          std::to_string((largest_seed - replicas) / 1000) + " (replica k gets seed * 1000 + k)");
+    const int width = static_cast<int>(std::to_string(replicas).size());
+    std::vector<ListedRun> out;
+    for (int k = 1; k <= replicas; ++k) {
+        std::string number = std::to_string(k);
+        number.insert(0, static_cast<std::size_t>(width) - number.size(), '0');
+        toml::table replica = settings;
+        if (!replica["run"].is_table()) replica.insert_or_assign("run", toml::table{});
+        replica["run"].as_table()->insert_or_assign("seed", *seed * 1000 + k);
+        out.push_back({run + "-r" + number, std::move(replica), "replica " + number + " of [runs] " + run, run});
+    }
+    return out;
+}
 
 // Lays `over` onto `base`: tables merge key by key, any other value replaces.
 void overlay(toml::table& base, const toml::table& over) {
@@ -273,7 +329,7 @@ SweepLists list_sweeps(const toml::table* sweeps, std::vector<ListedRun>& listed
                 lists.ladder_runs.push_back(run);
                 lists.ladders += run + "\t" + sweep + "\n";
             }
-            add_run(listed, {run, settings, "sweep " + sweep}, preset);
+            add_run(listed, {run, settings, "sweep " + sweep, run}, preset);
         }
     }
     return lists;
@@ -295,7 +351,7 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
             const auto run = item.value<std::string>();
             if (run) require_safe_name(preset, "figures." + figure, "run name", *run);
             if (!run || std::find(run_names.begin(), run_names.end(), *run) == run_names.end())
-                throw PresetError(preset + ": figures." + figure + " names a run that [runs] does not define" +
+                throw PresetError(preset + ": figures." + figure + " names a run that [runs] and [sweeps] do not define" +
                                   (run ? " ('" + *run + "')" : std::string()));
             members.push_back(*run);
         }
@@ -340,16 +396,26 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
         throw PresetError(preset + ": [runs] or [sweeps] must list at least one run");
 
     std::vector<ListedRun> listed;
+    std::vector<std::string> fluid_only, jackknife_runs;
     for (const auto& [key, value] : runs ? *runs : empty) {
         const std::string run(key.str());
         require_safe_name(preset, "runs", "run name", run);
         if (!value.is_table()) throw PresetError(preset + ": runs." + run + " must be a table of config sections");
-        add_run(listed, {run, *value.as_table(), "[runs]"}, preset);
+        toml::table settings = *value.as_table();
+        const SetOptions options = take_set_options(settings, preset + ": runs." + run);
+        if (options.fluid_only) fluid_only.push_back(run);
+        if (options.jackknife_runs) jackknife_runs.push_back(run);
+        if (options.replicas == 0) add_run(listed, {run, settings, "[runs]", run}, preset);
+        for (ListedRun& replica : options.replicas ? replicate(run, settings, options.replicas, defaults, preset + ": runs." + run)
+                                                   : std::vector<ListedRun>{})
+            add_run(listed, std::move(replica), preset);
     }
     const SweepLists sweeps = list_sweeps(doc["sweeps"].as_table(), listed, preset);
 
     std::vector<OutputFile> files;
-    std::vector<std::string> run_names, sheared;
+    std::vector<std::string> run_names, set_names, sheared;
+    std::map<std::string, std::vector<std::string>> members;  // set -> its replicas
+    std::string set_list;
     for (const ListedRun& run : listed) {
         toml::table config = defaults ? *defaults : empty;
         overlay(config, run.settings);
@@ -358,21 +424,35 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
                              ", written by edpreset; edit the preset, not this file\n" +
                              config_text(config, preset + ": runs." + run.name)});
         run_names.push_back(run.name);
-        if (config["dynamics"]["shear_rate"].value_or(0.0) > 0.0) sheared.push_back(run.name);
+        set_list += run.name + "\t" + run.set + "\n";
+        if (run.set != run.name) members[run.set].push_back(run.name);
+        if (!set_names.empty() && set_names.back() == run.set) continue;
+        if (std::find(set_names.begin(), set_names.end(), run.set) != set_names.end())
+            throw PresetError(preset + ": " + run.set + " names both a run and the replicas of [runs] " + run.set +
+                              "; their tables would be one file");
+        set_names.push_back(run.set);
+        if (config["dynamics"]["shear_rate"].value_or(0.0) > 0.0) sheared.push_back(run.set);
     }
 
     MakeFragment mk;
     mk.comment("Generated from " + preset + " by edpreset; edit the preset, not this file.");
     mk.assign("PRESET_SOURCES", sources);
     mk.assign("PRESET_RUNS", run_names);
+    mk.assign("PRESET_SETS", set_names);
+    for (const auto& [set, runs_of_set] : members) mk.assign("PRESET_MEMBERS_" + set, runs_of_set);
+    mk.assign("PRESET_FLUID_ONLY", fluid_only);
+    mk.assign("PRESET_JACKKNIFE_RUNS", jackknife_runs);
     mk.assign("PRESET_SHEARED", sheared);
     mk.assign("PRESET_OUTCOME_RUNS", sweeps.outcome_runs);
     mk.assign("PRESET_LADDER_RUNS", sweeps.ladder_runs);
     mk.assign("PRESET_REPORT", doc["report"].value_or(true) ? "yes" : "");
-    for (const auto& [sweep, members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, members);
-    mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), run_names, preset));
+    for (const auto& [sweep, sweep_members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, sweep_members);
+    mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), set_names, preset));
     add_fits(mk, doc["fits"].as_table(), preset);
 
+    files.push_back({"sets.tsv", "# the runs of preset " + name +
+                                     " and the state point (set of replicas) each is pooled into, written by edpreset: run, set\n" +
+                                     set_list});
     files.push_back({"ladders.tsv", "# the cost-error ladders of preset " + name +
                                         ", written by edpreset: run, ladder\n" + sweeps.ladders});
     files.push_back({"preset.mk", mk.text()});

@@ -17,7 +17,7 @@ import tomllib
 from pathlib import Path
 
 from methods_report import Methods
-from tables import Table, ladder_groups, markdown_table, number, phi_text, with_error
+from tables import Table, ladder_groups, make_list, markdown_table, number, phi_text, pooled_record, set_members, with_error
 
 
 def sound_crossing_time(phi, particles, temperature=1.0):
@@ -38,9 +38,16 @@ class Study:
         self.preset = preset
         self.methods = Path(methods) if methods else None
         tables = self.dir / 'tables'
-        self.summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
-        self.timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
-        self.runs = sorted(self.summary, key=lambda r: (self.summary[r]['shear_rate'] > 0, self.summary[r]['phi']))
+        # Tables are per set (a state point: one run, or replicas pooled); summary rows per run.
+        self.members = set_members(self.dir)
+        self.fluid_only = set(make_list(self.dir, 'PRESET_FLUID_ONLY'))
+        self.run_summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
+        run_timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
+        self.summary = {s: dict(pooled_record([self.run_summary[r] for r in m]), run=s)
+                        for s, m in self.members.items() if m[0] in self.run_summary}
+        self.timing = {s: pooled_record([run_timing[r] for r in self.members[s]]) for s in self.summary}
+        self.runs = sorted(self.summary, key=lambda r: (self.summary[r]['shear_rate'] > 0, self.summary[r]['phi'],
+                                                        r in self.fluid_only))
         self.sheared = [r for r in self.runs if self.summary[r]['shear_rate'] > 0]
         self.elastic = [r for r in self.runs if r not in self.sheared]
         self.vacf = {r: Table(tables / f'vacf-{r}.tsv') for r in self.runs}
@@ -49,7 +56,13 @@ class Study:
         self.fit_exp = {r: Table(tables / f'fit-exp-{r}.tsv') for r in self.sheared}
         self.fit_power = {r: Table(tables / f'fit-power-{r}.tsv') for r in self.sheared}
         self.fit_tail = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.elastic}
-        self.configs = {r: tomllib.loads((self.dir / 'configs' / f'{r}.toml').read_text()) for r in self.runs}
+        self.configs = {r: tomllib.loads((self.dir / 'configs' / f'{self.members[r][0]}.toml').read_text())
+                        for r in self.runs}
+
+    def is_crystal(self, r):
+        """A set whose tables show a crystal: a final state with Q6 above 0.2, unless only the fluid's
+        blocks were pooled."""
+        return r not in self.fluid_only and self.summary[r]['crystallised'] == 1
 
     # ---- measurements used by the claims
 
@@ -91,22 +104,39 @@ class Study:
     # ---- the values the template names
 
     def values(self):
-        v = {'preset': self.preset, 'runs': str(len(self.runs))}
+        every_run = [run for r in self.runs for run in self.members[r]]
+        v = {'preset': self.preset, 'runs': str(len(every_run)), 'sets': str(len(self.runs))}
         wall = sum(self.timing[r]['wall_s'] for r in self.runs)
         v['cpu_minutes'] = number(wall / 60)
         collisions = sum((self.configs[r]['run']['production'] + self.configs[r]['run']['equilibration'])
-                         * self.configs[r]['system']['particles'] for r in self.runs)
+                         * self.configs[r]['system']['particles'] * len(self.members[r]) for r in self.runs)
         v['total_collisions'] = number(collisions)
         v['mean_speed'] = number(collisions / wall)
-        first = self.configs[self.runs[0]]
+        protocol = [r for r in self.runs if r not in self.fluid_only]
+        first = self.configs[protocol[0] if protocol else self.runs[0]]
         v['N'] = str(first['system']['particles'])
+        v['replicas'] = str(len(self.members[protocol[0] if protocol else self.runs[0]]))
         v['equilibration'] = number(first['run']['equilibration'])
         v['production'] = number(first['run']['production'])
         v['blocks'] = str(first['run']['blocks'])
         v['interval'] = number(first['sample']['interval'])
         v['engine_line'] = self.engine_line()
-        crystals = [r for r in self.runs if self.summary[r]['crystallised'] == 1]
+        crystals = [r for r in self.runs if self.is_crystal(r)]
         v['crystallised_runs'] = ', '.join(crystals) if crystals else 'none'
+        fluid = [r for r in self.runs if r in self.fluid_only]
+        if fluid:
+            c = self.configs[fluid[0]]
+            v['fluid_sets'] = ', '.join(fluid)
+            v['fluid_N'] = str(c['system']['particles'])
+            v['fluid_replicas'] = str(len(self.members[fluid[0]]))
+            v['fluid_equilibration'] = number(c['run']['equilibration'])
+            v['fluid_production'] = number(c['run']['production'])
+            v['fluid_blocks'] = '; '.join(
+                f"{r}: {int(self.summary[r]['fluid_blocks'])} of {int(c['run']['blocks']) * len(self.members[r])}"
+                for r in fluid)
+        else:
+            for key in ('fluid_sets', 'fluid_N', 'fluid_replicas', 'fluid_equilibration', 'fluid_production', 'fluid_blocks'):
+                v[key] = '--'
         return v
 
     def engine_line(self):
@@ -115,8 +145,9 @@ class Study:
         import h5py
         versions = set()
         for r in self.runs:
-            with h5py.File(self.dir / 'runs' / f'{r}.h5', 'r') as run:
-                versions.add(run['parameters/engine_version'][()].decode())
+            for member in self.members[r]:
+                with h5py.File(self.dir / 'runs' / f'{member}.h5', 'r') as run:
+                    versions.add(run['parameters/engine_version'][()].decode())
         line = 'engine edsim ' + ', '.join(sorted(versions))
         commit = sorted(versions)[0].split('-dirty')[0].split('-')[-1].removeprefix('g')
         try:
@@ -128,26 +159,33 @@ class Study:
 
     # ---- the tables the template places
 
+    def seeds(self, r):
+        seeds = self.summary[r]['seeds']
+        return str(seeds[0]) if len(seeds) == 1 else f'{seeds[0]}–{seeds[-1]}'
+
     def table_runs(self):
         rows = []
         for r in self.runs:
             s, c, t = self.summary[r], self.configs[r], self.timing[r]
-            rows.append([r, phi_text(s), number(s['restitution']), number(s['shear_rate']), int(s['N']), int(s['seed']),
-                         number(c['run']['equilibration']), number(c['run']['production']),
-                         number(c['sample']['interval']), number(t['wall_s']), number(t['collisions_per_s'])])
-        return markdown_table(['run', '$\\phi$', '$e$', '$\\dot\\gamma$', 'N', 'seed', 'equil.', 'prod.',
+            rows.append([r, phi_text(s), number(s['restitution']), number(s['shear_rate']), int(s['N']),
+                         self.seeds(r), c['system']['start'], number(c['run']['equilibration']),
+                         number(c['run']['production']), number(c['sample']['interval']), number(t['wall_s']),
+                         number(t['collisions_per_s'])])
+        return markdown_table(['set', '$\\phi$', '$e$', '$\\dot\\gamma$', 'N', 'seeds', 'start', 'equil.', 'prod.',
                                'sample $\\Delta t$', 'wall s', 'coll./s'], rows)
 
     def table_summary(self):
         rows = []
         for r in self.runs:
             s = self.summary[r]
+            blocks = self.configs[r]['run']['blocks'] * s['replicas']
             rows.append([r, number(s['T']), number(s['T_over_shear2']), number(s['Z']), number(s['Z_CS']),
                          number(s['Pxy']), number(s['collision_rate']),
-                         number(s['D']) + ('$^\\dagger$' if s['crystallised'] == 1 else ''), number(s['Q6']),
-                         'yes' if s['crystallised'] == 1 else 'no', int(s['overlaps'])])
-        return markdown_table(['run', '$T$', '$T/\\dot\\gamma^2$', '$Z$', '$Z_{CS}$', '$P_{xy}$', 'coll. rate',
-                               '$D$', '$Q_6$', 'crystal', 'overlaps'], rows)
+                         number(s['D']) + ('$^\\dagger$' if self.is_crystal(r) else ''), number(s['Q6']),
+                         'yes' if self.is_crystal(r) else 'no',
+                         f"{int(s['fluid_blocks'])}/{int(blocks)}" if r in self.fluid_only else 'all', int(s['overlaps'])])
+        return markdown_table(['set', '$T$', '$T/\\dot\\gamma^2$', '$Z$', '$Z_{CS}$', '$P_{xy}$', 'coll. rate',
+                               '$D$', '$Q_6$', 'crystal', 'blocks used', 'overlaps'], rows)
 
     @staticmethod
     def interval(fit, name):
@@ -202,10 +240,15 @@ class Study:
         def claim(text, runs, measure, test, rule, untestable=lambda r: None):
             # measure(run) -> text shown for that phi; test(run) -> True where the claim holds;
             # untestable(run) -> the reason the data cannot judge it there, or None
-            shown = '; '.join(f'{phi_text(self.summary[r])}: {measure(r)}' for r in runs)
+            phis = [phi_text(self.summary[r]) for r in runs]
+
+            def label(r):  # phi, and the set's name where two sets share it
+                return phi_text(self.summary[r]) + (f' ({r})' if phis.count(phi_text(self.summary[r])) > 1 else '')
+
+            shown = '; '.join(f'{label(r)}: {measure(r)}' for r in runs)
             reasons = {r: untestable(r) for r in runs}
             judged = [r for r in runs if reasons[r] is None]
-            failing = [phi_text(self.summary[r]) for r in judged if not test(r)]
+            failing = [label(r) for r in judged if not test(r)]
             if not judged:
                 verdict = 'untestable here: ' + '; '.join(sorted(set(reasons.values())))
             elif failing:
@@ -213,8 +256,7 @@ class Study:
             else:
                 verdict = 'supported'
             if judged and len(judged) < len(runs):
-                verdict += ' (untestable at $\\phi$ = ' + ', '.join(phi_text(self.summary[r]) for r in runs
-                                                               if reasons[r] is not None) + ')'
+                verdict += ' (untestable at $\\phi$ = ' + ', '.join(label(r) for r in runs if reasons[r] is not None) + ')'
             rows.append([text, shown, verdict, rule])
 
         def phi_of(r):
@@ -223,6 +265,17 @@ class Study:
         def first_negative(r):
             return self.negative_region(r)[0]
 
+        def crystal(r):
+            return 'a crystal (the paper\'s FCC start)' if self.is_crystal(r) else None
+
+        def no_power_law(fit):
+            return None if fit.first('power_law') == 1 else 'no power-law range in the window'
+
+        def crystal_or_no_power_law(r):
+            return crystal(r) or no_power_law(self.fit_tail[r])
+
+        # The elastic claims are judged on the fluid: the paper's FCC sets at phi >= 0.5 are crystals
+        # (untestable there); the fluid sets (compressed starts, fluid blocks only) stand in for them.
         dilute = [r for r in self.elastic if phi_of(r) < 0.4 - 1e-9]
         dense = [r for r in self.elastic if phi_of(r) >= 0.4 - 1e-9]
         if dilute:
@@ -232,22 +285,43 @@ class Study:
         if dense:
             claim('elastic, $\\phi \\ge 0.4$: $\\psi$ turns negative (cage)', dense,
                   lambda r: 'never' if first_negative(r) is None else f'from $t = {number(first_negative(r))}$',
-                  lambda r: first_negative(r) is not None, 'a negative region: ' + self.NEGATIVE_RULE)
-        if len(dense) > 1:
-            times = [self.negative_region(r)[3] for r in dense]
-            earlier = {r: k == 0 or times[k] <= times[k - 1] for k, r in enumerate(dense)}
-            claim('elastic: the negative peak comes earlier as $\\phi$ grows', dense,
+                  lambda r: first_negative(r) is not None, 'a negative region: ' + self.NEGATIVE_RULE, crystal)
+        fluid_dense = [r for r in dense if not self.is_crystal(r)]
+        if len(fluid_dense) > 1:
+            times = [self.negative_region(r)[3] for r in fluid_dense]
+            earlier = {r: k == 0 or times[k] <= times[k - 1] for k, r in enumerate(fluid_dense)}
+            claim('elastic: the negative peak comes earlier as $\\phi$ grows', fluid_dense,
                   lambda r: f'$t = {number(self.negative_region(r)[3])}$', lambda r: earlier[r],
-                  'time of the most negative $\\psi$ falls with $\\phi$')
-        def no_power_law(fit):
-            return None if fit.first('power_law') == 1 else 'no power-law range in the window'
-
+                  'time of the most negative $\\psi$ falls with $\\phi$ (fluid sets only)')
         if self.elastic:
             claim('elastic: $|\\psi| \\propto t^{-3/2}$ at long times', self.elastic,
                   lambda r: f"$\\alpha$ in {self.interval(self.fit_tail[r], 'alpha')[0]}",
                   lambda r: self.interval(self.fit_tail[r], 'alpha')[1] <= 1.5 <= self.interval(self.fit_tail[r], 'alpha')[2],
                   '3/2 inside the 95 % interval of $\\alpha$ (jackknife refits, Student $t$) widened by the window '
-                  'systematic, where the local exponent is flat over half a decade',
+                  'systematic, where the local exponent is flat over half a decade', crystal_or_no_power_law)
+        # Williams, Snook & van Megen, PRL 96, 087801 (2006): above freezing (phi > 0.494) the Alder
+        # tail is gone and psi has a negative tail, |psi| ~ t^(-5/2) (the Lorentz-gas tail).
+        above_freezing = [r for r in fluid_dense if phi_of(r) > 0.494]
+        if above_freezing:
+            def late_sign(r):
+                v = self.vacf[r]
+                t, psi, err = v.column('t'), v.column('psi'), v.column('psi_err')
+                late = [k for k in range(len(t)) if 1.0 <= t[k] <= 3.0 and abs(psi[k]) > 2 * err[k]]
+                return ('negative' if all(psi[k] < 0 for k in late) else 'mixed' if any(psi[k] < 0 for k in late)
+                        else 'positive') if late else 'indistinguishable from 0'
+
+            def too_noisy(r):
+                return 'within 2 errors of 0 on $1 \\le t/\\tau \\le 3$' if late_sign(r) == 'indistinguishable from 0' else None
+
+            claim('Williams et al. (2006), not the paper: above freezing $\\psi$ ends in a negative tail', above_freezing,
+                  lambda r: ('never negative' if first_negative(r) is None else f'$\\psi < 0$ from $t = {number(first_negative(r))}$')
+                  + f'; on $1 \\le t \\le 3$: {late_sign(r)}',
+                  lambda r: late_sign(r) == 'negative',
+                  '$\\psi$ negative at every lag of $1 \\le t/\\tau \\le 3$ where it stands 2 errors from 0', too_noisy)
+            claim('Williams et al. (2006): that tail is $|\\psi| \\propto t^{-5/2}$', above_freezing,
+                  lambda r: f"$\\alpha$ in {self.interval(self.fit_tail[r], 'alpha')[0]}",
+                  lambda r: self.interval(self.fit_tail[r], 'alpha')[1] <= 2.5 <= self.interval(self.fit_tail[r], 'alpha')[2],
+                  '5/2 inside the interval of $\\alpha$, where the local exponent is flat (as for 3/2)',
                   lambda r: no_power_law(self.fit_tail[r]))
         if self.sheared:
             components = ('psi', 'psi_xx', 'psi_yy', 'psi_zz')
@@ -296,9 +370,12 @@ class Study:
                 q = self.q6[r][p]
                 return q['psi6_squared'], q['psi6_squared_err']
 
+            # psi6^2 depends on the slab's area, so the reference must also have the same N; a fluid
+            # one if there is one.
             def reference(r):
-                same = [e for e in self.elastic if abs(phi_of(e) - phi_of(r)) < 1e-9]
-                return same[0] if same else None
+                same = [e for e in self.elastic if abs(phi_of(e) - phi_of(r)) < 1e-9
+                        and self.summary[e]['N'] == self.summary[r]['N']]
+                return min(same, key=self.is_crystal) if same else None
 
             def psi6_text(r):
                 ref = reference(r)
@@ -308,8 +385,8 @@ class Study:
             def no_fluid_reference(r):
                 ref = reference(r)
                 if ref is None:
-                    return 'no elastic run at that $\\phi$'
-                return 'the elastic run at that $\\phi$ is a crystal' if self.summary[ref]['crystallised'] == 1 else None
+                    return 'no elastic run at that $\\phi$ and N'
+                return 'the elastic run at that $\\phi$ and N is a crystal' if self.is_crystal(ref) else None
 
             claim('sheared: no planar hexagonal order ($q_6 < 0.03$)', self.sheared, psi6_text,
                   lambda r: all(psi6(r, p)[0] - psi6(reference(r), p)[0] < 3 * math.hypot(psi6(r, p)[1], psi6(reference(r), p)[1])

@@ -41,14 +41,58 @@ class Table:
         return [dict(zip(self.names, row)) for row in self.rows]
 
 
-def ladder_groups(preset_dir):
-    """{ladder: [run, ...]} from the ladders.tsv edpreset writes, in the preset's order."""
+def pairs(path):
+    """{group: [run, ...]} from a two-column run<TAB>group list that edpreset writes, in its order."""
     groups = {}
-    for line in (Path(preset_dir) / 'ladders.tsv').read_text().splitlines():
+    for line in Path(path).read_text().splitlines():
         if line and not line.startswith('#'):
             run, group = line.split('\t')
             groups.setdefault(group, []).append(run)
     return groups
+
+
+def ladder_groups(preset_dir):
+    """{ladder: [run, ...]} from ladders.tsv."""
+    return pairs(Path(preset_dir) / 'ladders.tsv')
+
+
+def set_members(preset_dir):
+    """{set: [run, ...]} from sets.tsv: each state point and the replicas pooled into it."""
+    return pairs(Path(preset_dir) / 'sets.tsv')
+
+
+def make_list(preset_dir, variable):
+    """The words of one `VARIABLE := ...` line of the make fragment edpreset writes."""
+    for line in (Path(preset_dir) / 'preset.mk').read_text().splitlines():
+        name, _, words = line.partition(' := ')
+        if name == variable:
+            return words.split()
+    return []
+
+
+# How a set's row is made from its runs' summary rows: sums, extremes, or (the rest) the mean.
+POOLED_SUMS = ('fluid_blocks', 'overlaps', 'wall_s')
+POOLED_LARGEST = ('crystallised', 'solid_fraction_max', 'max_overlap')
+POOLED_EARLIEST = ('crystallised_at',)
+
+
+def pooled_record(records):
+    """One summary row for a set of replicas: `seeds` lists them; `replicas` counts them."""
+    out = {'seeds': [int(r['seed']) for r in records], 'replicas': len(records)}
+    for key, first in records[0].items():
+        values = [r[key] for r in records]
+        if not isinstance(first, float):
+            out[key] = first
+        elif key in POOLED_SUMS:
+            out[key] = sum(values)
+        elif key in POOLED_LARGEST:
+            out[key] = max(values)
+        elif key in POOLED_EARLIEST:
+            finite = [v for v in values if not math.isnan(v)]
+            out[key] = min(finite) if finite else float('nan')
+        else:
+            out[key] = sum(values) / len(values)
+    return out
 
 
 def number(x, digits=3):

@@ -10,7 +10,8 @@ import sys
 
 # (heading, the first words of its figure's caption), as study/report.md writes them.
 FIGURES = [
-    ('Fig. 3a: elastic spheres at equilibrium', 'Fig. 3a.'),
+    ('Fig. 3a: elastic spheres at equilibrium', 'Fig. 3a, from the fluid.'),
+    ('Fig. 3a as the paper made it: a crystal', 'Fig. 3a from FCC.'),
     ('Fig. 3b: sheared inelastic spheres', 'Fig. 3b.'),
     ('The local exponent of ψ', 'Local exponents.'),
     ('The three components of ψ under shear', 'The components.'),

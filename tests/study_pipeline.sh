@@ -50,12 +50,13 @@ incremental)
   cmp "$work/report-first.pdf" "$work/out/ci/report.pdf" || fail "the report PDF is not reproducible"
   stamps "$work/out/ci" > "$work/before"
 
-  # One run's phi changes: only it and its dependants are remade.
+  # One state point's phi changes: only its two replicas and their dependants are remade.
   printf '\n[runs.sheared-050.system]\npacking_fraction = 0.51\n' >> "$preset"
   study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/third.log" 2>&1 || { cat "$work/third.log"; fail "rebuild after the change"; }
   stamps "$work/out/ci" > "$work/after"
   changed=$(join -j1 <(awk '{print $1, $2}' "$work/before") <(awk '{print $1, $2}' "$work/after") | awk '$2 != $3 {print $1}')
-  expected=$(printf '%s\n' ./configs/sheared-050.toml ./runs/sheared-050.h5 \
+  expected=$(printf '%s\n' ./configs/sheared-050-r1.toml ./configs/sheared-050-r2.toml \
+    ./runs/sheared-050-r1.h5 ./runs/sheared-050-r2.h5 \
     ./tables/vacf-sheared-050.tsv ./tables/msd-sheared-050.tsv ./tables/q6-sheared-050.tsv \
     ./tables/fit-exp-sheared-050.tsv ./tables/fit-power-sheared-050.tsv \
     ./tables/summary.tsv ./tables/timing.tsv \
@@ -65,8 +66,8 @@ incremental)
     echo "remade:"; echo "$changed"; echo "expected:"; echo "$expected"
     fail "changing one run's phi remade a different set of files"
   fi
-  [ "$(grep -c 'edsim run' "$work/third.log")" = 1 ] || fail "changing one run's phi ran other than one simulation"
-  grep -q 'packing_fraction = 0.51' "$work/out/ci/configs/sheared-050.toml" || fail "the new phi is not in the config"
+  [ "$(grep -c 'edsim run' "$work/third.log")" = 2 ] || fail "changing one state point's phi ran other than its two replicas"
+  grep -q 'packing_fraction = 0.51' "$work/out/ci/configs/sheared-050-r2.toml" || fail "the new phi is not in the config"
   ;;
 parallel)
   study "$work/serial" -j1 study > "$work/serial.log" 2>&1 || { cat "$work/serial.log"; fail "make -j1"; }
@@ -180,14 +181,15 @@ checkpoint-config)
   mkdir -p "$work/presets"
   cp "$src/study/presets/ci.toml" "$src/study/presets/paper.toml" "$work/presets/"
   preset="$work/presets/ci.toml"
-  run="$work/out/ci/runs/sheared-050.h5"
+  # sheared-050 is a set of replicas; the first stands for all.
+  run="$work/out/ci/runs/sheared-050-r1.h5"
   # A long run with frequent checkpoints, interrupted (SIGTERM to its own pid) once it has one.
   cp "$src/study/presets/ci.toml" "$work/presets/ci-long.toml"
   printf '\n[runs.sheared-050.run]\nproduction = 1e7\ncheckpoint_interval = 20.0\n' >> "$work/presets/ci-long.toml"
   cp "$work/presets/ci-long.toml" "$preset"
   "$build/study/edpreset" "$preset" "$work/out/ci" || fail "edpreset on the long preset"
   mkdir -p "$work/out/ci/runs"
-  "$build/engine/edsim" run "$work/out/ci/configs/sheared-050.toml" -o "$run" 2> "$work/edsim.log" &
+  "$build/engine/edsim" run "$work/out/ci/configs/sheared-050-r1.toml" -o "$run" 2> "$work/edsim.log" &
   pid=$!
   for _ in $(seq 600); do [ -e "$run.checkpoint" ] && break; sleep 0.1; done
   kill -TERM "$pid"
@@ -205,7 +207,7 @@ checkpoint-config)
   sleep 1
   cp "$src/study/presets/ci.toml" "$preset"
   study "$work/out" PRESET_FILE="$preset" "$run" > "$work/changed.log" 2>&1 || { cat "$work/changed.log"; fail "make after the config changed"; }
-  [ "$(grep -c "sheared-050.h5.checkpoint: older than .*configs/sheared-050.toml" "$work/changed.log")" = 1 ] ||
+  [ "$(grep -c "sheared-050-r1.h5.checkpoint: older than .*configs/sheared-050-r1.toml" "$work/changed.log")" = 1 ] ||
     { cat "$work/changed.log"; fail "no one-line message about the checkpoint of another config"; }
   [ -e "$run" ] || fail "the run file is missing"
   [ ! -e "$run.checkpoint" ] || fail "the checkpoint of the earlier config is still there"

@@ -171,6 +171,36 @@ TEST_F(Preset, ValidPresetWritesConfigsFragmentAndLadders) {
     EXPECT_NE(read_text(dir_ / "out/preset.mk").find("PRESET_RUNS := a s-nfcc\n"), std::string::npos);
 }
 
+// A run with replicas: K configs <run>-r<k> of seeds seed*1000 + k (seed from the defaults when the
+// run has none), the set listed with its members, its pooling, and sets.tsv naming each run's set.
+TEST_F(Preset, ReplicasBecomeRunsPooledUnderTheirSet) {
+    const fs::path preset = write("replicas.toml", "[defaults.system]\nparticles = 108\n[defaults.run]\nseed = 7\n"
+                                                   "[runs.a]\nreplicas = 12\nfluid_only = true\njackknife = \"runs\"\n"
+                                                   "[runs.b]\nrun.seed = 3\nreplicas = 2\n[runs.c]\nrun.seed = 9\n"
+                                                   "[figures]\nf = [\"a\", \"c\"]\n"
+                                                   "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\n");
+    const Outcome o = edpreset(preset, dir_ / "out");
+    ASSERT_EQ(o.status, 0) << o.err;
+    for (int k = 1; k <= 12; ++k) {
+        const std::string name = std::string("a-r") + (k < 10 ? "0" : "") + std::to_string(k);
+        const std::string config = read_text(dir_ / "out/configs" / (name + ".toml"));
+        EXPECT_NE(config.find("seed = " + std::to_string(7000 + k) + "\n"), std::string::npos) << name << ":\n" << config;
+        EXPECT_EQ(config.find("replicas ="), std::string::npos) << "the pooling keys are not config keys:\n" << config;
+        EXPECT_EQ(config.find("fluid_only"), std::string::npos) << config;
+    }
+    EXPECT_NE(read_text(dir_ / "out/configs/b-r2.toml").find("seed = 3002\n"), std::string::npos);
+    EXPECT_NE(read_text(dir_ / "out/configs/c.toml").find("seed = 9\n"), std::string::npos);
+    EXPECT_FALSE(fs::exists(dir_ / "out/configs/a.toml"));
+    const std::string mk = read_text(dir_ / "out/preset.mk");
+    for (const char* line : {"PRESET_SETS := a b c\n", "PRESET_MEMBERS_b := b-r1 b-r2\n", "PRESET_FLUID_ONLY := a\n",
+                             "PRESET_JACKKNIFE_RUNS := a\n", "PRESET_FIGURE_f := a c\n"})
+        EXPECT_NE(mk.find(line), std::string::npos) << "no '" << line << "' in:\n" << mk;
+    EXPECT_NE(mk.find("PRESET_RUNS := a-r01 a-r02 "), std::string::npos) << mk;
+    EXPECT_EQ(mk.find("PRESET_MEMBERS_c"), std::string::npos) << "a run without replicas is its own set:\n" << mk;
+    const std::string sets = read_text(dir_ / "out/sets.tsv");
+    EXPECT_NE(sets.find("a-r12\ta\nb-r1\tb\nb-r2\tb\nc\tc\n"), std::string::npos) << sets;
+}
+
 // Every field that reaches preset.mk, with every payload: exit 2, the key named, nothing written.
 // A base named by a payload exists, so that only the name can be at fault.
 TEST_F(Preset, HostileStringInAnyMakeFieldIsRefused) {
@@ -313,7 +343,7 @@ TEST_F(Preset, ConcurrentWritersAgree) {
             const fs::path relative = fs::relative(entry.path(), dir_ / "shared");
             EXPECT_EQ(read_text(entry.path()), read_text(dir_ / "alone" / relative)) << relative;
         }
-        EXPECT_EQ(files, 64u) << "62 configs, ladders.tsv and preset.mk, nothing else";
+        EXPECT_EQ(files, 65u) << "62 configs, ladders.tsv, sets.tsv and preset.mk, nothing else";
     }
 }
 
@@ -365,6 +395,16 @@ TEST_F(Preset, WrongTypesAndUnknownKeysAreRefused) {
         {"[runs.a]\n\"run]\\n[system\".seed = 1\n" + fits, {"runs.a", "config key"}},
         {"[runs.a]\nrun.seed = [1]\n" + fits, {"runs.a: run.seed"}},
         {"[runs.a]\nrun = 3\n" + fits, {"runs.a", "run"}},
+        // The pooling keys of a run.
+        {"[runs.a]\nrun.seed = 1\nreplicas = 1\n" + fits, {"runs.a.replicas", "2 .. 999"}},
+        {"[runs.a]\nrun.seed = 1\nreplicas = 1000\n" + fits, {"runs.a.replicas", "2 .. 999"}},
+        {"[runs.a]\nrun.seed = 1\nreplicas = 2.5\n" + fits, {"runs.a.replicas"}},
+        {"[runs.a]\nrun.seed = 1\nreplicas = \"5\"\n" + fits, {"runs.a.replicas"}},
+        {"[runs.a]\nreplicas = 3\n" + fits, {"runs.a.replicas needs run.seed"}},
+        {"[runs.a]\nrun.seed = 4294968\nreplicas = 3\n" + fits, {"runs.a.replicas needs run.seed", "0 .. 4294967"}},
+        {"[runs.a]\nrun.seed = 1\nfluid_only = 1\n" + fits, {"runs.a.fluid_only"}},
+        {"[runs.a]\nrun.seed = 1\njackknife = \"seeds\"\n" + fits, {"runs.a.jackknife", "\"blocks\" or \"runs\""}},
+        {"[runs.a]\nrun.seed = 1\nreplicas = 2\n[runs.a-r1]\nrun.seed = 2\n" + fits, {"run a-r1 comes from replica 1 of [runs] a and from [runs]"}},
     };
     for (std::size_t k = 0; k < cases.size(); ++k) {
         const std::string name = "bad" + std::to_string(k) + ".toml";
