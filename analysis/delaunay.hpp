@@ -18,9 +18,15 @@ struct PlaneBond {
 
 // Points (u[k], v[k]) in the plane, periodic in u with period `length` and in v with period
 // `length`; an image one period up in v is moved by `shift` along u (the Lees–Edwards offset of
-// the x–y plane; 0 for the x–z plane). Returns every Delaunay edge of the periodic plane once.
+// the x–y plane; 0 for the x–z plane). Returns every Delaunay edge of the periodic plane once, in
+// the order of (a, b, du, dv), whatever order Qhull finds them in.
+// Only the images within `image_margin` of the primary cell are triangulated (at most half a
+// period), and the slab again with all eight when a triangle at a primary point has a circumcircle
+// reaching past them: the bonds are those of all images either way (INFINITY: all images at once,
+// the brute-force reference). A dense slab's circumcircles are under a diameter across, so 3 d
+// cuts the points Qhull sees from 9n to about 2n at N = 4000.
 // Throws InputError when Qhull cannot triangulate the points (fewer than three, or all collinear).
 std::vector<PlaneBond> periodic_delaunay(const std::vector<double>& u, const std::vector<double>& v, double length,
-                                         double shift);
+                                         double shift, double image_margin = 3.0);
 
 }  // namespace analysis

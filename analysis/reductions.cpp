@@ -457,11 +457,13 @@ Table q6_table(const std::vector<std::string>& paths, const std::string& command
                 profile_sum[k] += profile[k];
                 profile_square[k] += profile[k] * profile[k];
             }
-            const auto a = planar_pair_correlation(points, box, "xz", centres, thickness, bin, bins);
-            const auto b = planar_pair_correlation(points, box, "xy", centres, thickness, bin, bins);
-            for (int k = 0; k < bins; ++k) {
-                g_xz[k] += a[k];
-                g_xy[k] += b[k];
+            if (gr) {  // the slabs' g(r), O(n^2) a slab: only when asked for
+                const auto a = planar_pair_correlation(points, box, "xz", centres, thickness, bin, bins);
+                const auto b = planar_pair_correlation(points, box, "xy", centres, thickness, bin, bins);
+                for (int k = 0; k < bins; ++k) {
+                    g_xz[k] += a[k];
+                    g_xy[k] += b[k];
+                }
             }
             ++frames_seen;
         }

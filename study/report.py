@@ -179,7 +179,8 @@ class Study:
         for r in self.runs:
             s = self.summary[r]
             blocks = self.configs[r]['run']['blocks'] * s['replicas']
-            rows.append([r, number(s['T']), number(s['T_over_shear2']), number(s['Z']), number(s['Z_CS']),
+            rows.append([r + ('$^\\ddagger$' if r in self.fluid_only else ''), number(s['T']), number(s['T_over_shear2']),
+                         number(s['Z']), number(s['Z_CS']),
                          number(s['Pxy']), number(s['collision_rate']),
                          number(s['D']) + ('$^\\dagger$' if self.is_crystal(r) else ''), number(s['Q6']),
                          'yes' if self.is_crystal(r) else 'no',
@@ -287,12 +288,13 @@ class Study:
                   lambda r: 'never' if first_negative(r) is None else f'from $t = {number(first_negative(r))}$',
                   lambda r: first_negative(r) is not None, 'a negative region: ' + self.NEGATIVE_RULE, crystal)
         fluid_dense = [r for r in dense if not self.is_crystal(r)]
-        if len(fluid_dense) > 1:
-            times = [self.negative_region(r)[3] for r in fluid_dense]
-            earlier = {r: k == 0 or times[k] <= times[k - 1] for k, r in enumerate(fluid_dense)}
-            claim('elastic: the negative peak comes earlier as $\\phi$ grows', fluid_dense,
+        caged = [r for r in fluid_dense if first_negative(r) is not None]
+        if len(caged) > 1:
+            times = [self.negative_region(r)[3] for r in caged]
+            earlier = {r: k == 0 or times[k] <= times[k - 1] for k, r in enumerate(caged)}
+            claim('elastic: the negative peak comes earlier as $\\phi$ grows', caged,
                   lambda r: f'$t = {number(self.negative_region(r)[3])}$', lambda r: earlier[r],
-                  'time of the most negative $\\psi$ falls with $\\phi$ (fluid sets only)')
+                  'time of the most negative $\\psi$ falls with $\\phi$ (fluid sets with a negative region)')
         if self.elastic:
             claim('elastic: $|\\psi| \\propto t^{-3/2}$ at long times', self.elastic,
                   lambda r: f"$\\alpha$ in {self.interval(self.fit_tail[r], 'alpha')[0]}",

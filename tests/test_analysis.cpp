@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "blocks.hpp"
+#include "delaunay.hpp"
 #include "fit.hpp"
 #include "order.hpp"
 #include "reductions.hpp"
@@ -579,6 +580,42 @@ TEST(Order, DelaunayBondsOfATriangularLatticeGiveQ6OfOne) {
         EXPECT_EQ(o.bonds, 3 * static_cast<int>(u.size())) << plane;
         EXPECT_NEAR(o.q6, 1.0, 1e-4) << plane;
     }
+}
+
+// The margin of images is a fast path: its bonds must be exactly those of all eight images (the
+// brute-force reference), for dense and dilute random slabs (3 and 0.25 points per d^2 in a
+// plane of 4 to 16 d, with and without a Lees–Edwards shift) and for a plane so sparse that the
+// margin is too narrow and the slab must be redone with every image (0.1 per d^2). Euler's 3V
+// edges hold where the eight images contain every empty circle (not for a handful of points, whose
+// circles span more than a period: a limit of the images, with or without the margin).
+TEST(Order, DelaunayBondsFromTheImageMarginEqualThoseFromAllImages) {
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 8);
+    int slabs = 0;
+    for (const double L : {4.0, 7.5, 16.0})
+        for (const double density : {3.0, 0.25, 0.1})
+            for (const double shift : {0.0, 0.37 * L})
+                for (int trial = 0; trial < 5; ++trial) {
+                    const int n = std::max(4, static_cast<int>(density * L * L));
+                    std::vector<double> u(n), v(n);
+                    for (int k = 0; k < n; ++k) {
+                        u[k] = L * gsl_rng_uniform(rng);
+                        v[k] = L * gsl_rng_uniform(rng);
+                    }
+                    const auto fast = analysis::periodic_delaunay(u, v, L, shift);
+                    const auto full = analysis::periodic_delaunay(u, v, L, shift, INFINITY);
+                    ASSERT_EQ(fast.size(), full.size()) << "L " << L << " density " << density << " shift " << shift;
+                    if (n >= 16) EXPECT_EQ(static_cast<int>(full.size()), 3 * n) << "a periodic triangulation has 3 V edges";
+                    for (std::size_t b = 0; b < full.size(); ++b) {
+                        EXPECT_EQ(fast[b].a, full[b].a);
+                        EXPECT_EQ(fast[b].b, full[b].b);
+                        EXPECT_EQ(fast[b].du, full[b].du);
+                        EXPECT_EQ(fast[b].dv, full[b].dv);
+                    }
+                    ++slabs;
+                }
+    gsl_rng_free(rng);
+    EXPECT_EQ(slabs, 90);
 }
 
 TEST(Order, UnbiasedPsi6OfRandomPointsIsConsistentWithZero) {
