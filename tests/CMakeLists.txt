@@ -72,6 +72,14 @@ foreach(case incremental parallel methods preset-errors)
   set_tests_properties(study_${case} PROPERTIES LABELS pipeline TIMEOUT 600)
 endforeach()
 
+# The study under Slurm (slurm-wlm, munge: daemons started by the script for one localhost node):
+# every simulation an srun step, and a run ended by its time limit resumed. 77 means skipped.
+foreach(case study time-limit)
+  add_test(NAME slurm_${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_study.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${case})
+  set_tests_properties(slurm_${case} PROPERTIES LABELS pipeline TIMEOUT 600 SKIP_RETURN_CODE 77)
+endforeach()
+
 # Robustness: bad input, full disks, kills and concurrent writers, as a hostile user would try them.
 add_executable(edsim_robustness_tests test_edsim_robustness.cpp)
 target_link_libraries(edsim_robustness_tests PRIVATE engine GTest::gtest_main)
