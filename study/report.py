@@ -208,7 +208,7 @@ class Study:
             rows.append([r, with_error(e.first('tau'), e.first('tau_err')), self.interval(e, 'tau')[0],
                          with_error(p.first('alpha'), p.first('alpha_err')), self.interval(p, 'alpha')[0],
                          self.power_law_range(p), f"{number(e.first('t_min'))} .. {number(e.first('t_max'))}"])
-        return markdown_table(['run', '$\\tau$ (strain)', '95 % + syst.', '$\\alpha$', '95 % + syst.',
+        return markdown_table(['set', '$\\tau$ (strain)', '95 % + syst.', '$\\alpha$', '95 % + syst.',
                                'power-law range', 'window ($\\dot\\gamma t$)'], rows)
 
     def table_tails(self):
@@ -220,7 +220,7 @@ class Study:
             rows.append([r, with_error(alpha, err), self.interval(f, 'alpha')[0], self.power_law_range(f),
                          f"{number(f.first('t_min'))} .. {number(f.first('t_max'))}",
                          number(sound_crossing_time(s['phi'], s['N']), 2)])
-        return markdown_table(['run', '$\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$', '95 % + syst.',
+        return markdown_table(['set', '$\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$', '95 % + syst.',
                                'power-law range', 'window ($t/\\tau$)', '$L/c$ ($\\tau$)'], rows)
 
     def table_q6(self):
@@ -231,7 +231,7 @@ class Study:
                                (with_error(q[plane]['q6'], q[plane]['q6_err']), number(q[plane]['q6_random']),
                                 with_error(q[plane]['psi6_squared'], q[plane]['psi6_squared_err']))]
                         + [with_error(q['xz']['layering_peak'], q['xz']['layering_peak_err']), number(self.summary[r]['Q6'])])
-        return markdown_table(['run', '$q_6$ x-z', 'random', '$\\psi_6^2$ x-z', '$q_6$ x-y', 'random', '$\\psi_6^2$ x-y',
+        return markdown_table(['set', '$q_6$ x-z', 'random', '$\\psi_6^2$ x-z', '$q_6$ x-y', 'random', '$\\psi_6^2$ x-y',
                                'layering', 'global $Q_6$'], rows)
 
     def table_claims(self):
