@@ -305,6 +305,32 @@ void add_run(std::vector<ListedRun>& listed, ListedRun run, const std::string& p
     listed.push_back(std::move(run));
 }
 
+// The runs of [runs] (a run with replicas as its replicas), and the sets pooled fluid-only or
+// with errors across runs.
+struct RunLists {
+    std::vector<ListedRun> listed;
+    std::vector<std::string> fluid_only, jackknife_runs;
+};
+
+RunLists list_runs(const toml::table* runs, const toml::table* defaults, const std::string& preset) {
+    RunLists lists;
+    if (!runs) return lists;
+    for (const auto& [key, value] : *runs) {
+        const std::string run(key.str()), where = preset + ": runs." + run;
+        require_safe_name(preset, "runs", "run name", run);
+        if (!value.is_table()) throw PresetError(where + " must be a table of config sections");
+        toml::table settings = *value.as_table();
+        const SetOptions options = take_set_options(settings, where);
+        if (options.fluid_only) lists.fluid_only.push_back(run);
+        if (options.jackknife_runs) lists.jackknife_runs.push_back(run);
+        if (options.replicas == 0) add_run(lists.listed, {run, settings, "[runs]", run}, preset);
+        else
+            for (ListedRun& replica : replicate(run, settings, options.replicas, defaults, where))
+                add_run(lists.listed, std::move(replica), preset);
+    }
+    return lists;
+}
+
 // The parts of the make fragment and the ladder list that the sweeps add.
 struct SweepLists {
     std::vector<std::string> outcome_runs, ladder_runs;
@@ -395,21 +421,8 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     if ((!runs || runs->empty()) && !doc["sweeps"].is_table())
         throw PresetError(preset + ": [runs] or [sweeps] must list at least one run");
 
-    std::vector<ListedRun> listed;
-    std::vector<std::string> fluid_only, jackknife_runs;
-    for (const auto& [key, value] : runs ? *runs : empty) {
-        const std::string run(key.str());
-        require_safe_name(preset, "runs", "run name", run);
-        if (!value.is_table()) throw PresetError(preset + ": runs." + run + " must be a table of config sections");
-        toml::table settings = *value.as_table();
-        const SetOptions options = take_set_options(settings, preset + ": runs." + run);
-        if (options.fluid_only) fluid_only.push_back(run);
-        if (options.jackknife_runs) jackknife_runs.push_back(run);
-        if (options.replicas == 0) add_run(listed, {run, settings, "[runs]", run}, preset);
-        for (ListedRun& replica : options.replicas ? replicate(run, settings, options.replicas, defaults, preset + ": runs." + run)
-                                                   : std::vector<ListedRun>{})
-            add_run(listed, std::move(replica), preset);
-    }
+    RunLists lists = list_runs(runs, defaults, preset);
+    std::vector<ListedRun>& listed = lists.listed;
     const SweepLists sweeps = list_sweeps(doc["sweeps"].as_table(), listed, preset);
 
     std::vector<OutputFile> files;
@@ -440,8 +453,8 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     mk.assign("PRESET_RUNS", run_names);
     mk.assign("PRESET_SETS", set_names);
     for (const auto& [set, runs_of_set] : members) mk.assign("PRESET_MEMBERS_" + set, runs_of_set);
-    mk.assign("PRESET_FLUID_ONLY", fluid_only);
-    mk.assign("PRESET_JACKKNIFE_RUNS", jackknife_runs);
+    mk.assign("PRESET_FLUID_ONLY", lists.fluid_only);
+    mk.assign("PRESET_JACKKNIFE_RUNS", lists.jackknife_runs);
     mk.assign("PRESET_SHEARED", sheared);
     mk.assign("PRESET_OUTCOME_RUNS", sweeps.outcome_runs);
     mk.assign("PRESET_LADDER_RUNS", sweeps.ladder_runs);
