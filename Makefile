@@ -151,8 +151,9 @@ RUNS := $(foreach set,$(ANALYSED),$(addprefix $(P)/,$(call set_runs,$(set))))
 SHEARED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_SHEARED))
 ELASTIC := $(filter-out $(PRESET_SHEARED) $(PRESET_OUTCOME_RUNS),$(PRESET_SETS))
 OUTCOMES := $(PRESET_OUTCOME_RUNS:%=$(P)/outcomes/%.txt)
-# How a set is pooled (the preset's fluid_only and jackknife keys).
-pool_flags = $(if $(filter $(1),$(PRESET_FLUID_ONLY)),--fluid-only) $(if $(filter $(1),$(PRESET_JACKKNIFE_RUNS)),--jackknife runs)
+# How a set is pooled (the preset's fluid_only and jackknife keys; q6 takes only the first).
+fluid_flag = $(if $(filter $(1),$(PRESET_FLUID_ONLY)),--fluid-only)
+pool_flags = $(call fluid_flag,$(1)) $(if $(filter $(1),$(PRESET_JACKKNIFE_RUNS)),--jackknife runs)
 
 # A config (or the ladder list) someone deleted is written again from the preset.
 $(P)/configs/%.toml: | $(P)/preset.mk
@@ -202,7 +203,7 @@ $(P)/tables/msd-%.tsv: $$(addprefix $(P)/,$$(call set_runs,$$*)) $(EDSTAT)
 
 $(P)/tables/q6-%.tsv: $$(addprefix $(P)/,$$(call set_runs,$$*)) $(EDSTAT)
 	@mkdir -p $(@D)
-	$(STAT) q6 $(call set_runs,$*) $(if $(filter $*,$(PRESET_FLUID_ONLY)),--fluid-only) -o tables/q6-$*.tsv
+	$(STAT) q6 $(call set_runs,$*) $(call fluid_flag,$*) -o tables/q6-$*.tsv
 
 $(P)/tables/summary.tsv: $(RUNS) $(EDSTAT)
 	@mkdir -p $(@D)

@@ -8,13 +8,12 @@
 
 namespace analysis {
 
-std::vector<bool> fluid_blocks(const RunData& run, int blocks) {
+std::vector<bool> fluid_blocks(const RunData& run, int blocks, double crystallised_at) {
     const std::vector<double>& ends = run.totals.block_end_time;
     if (static_cast<int>(ends.size()) != blocks)
         throw InputError(run.path + ": /results/solid_fraction_block holds " + std::to_string(ends.size()) +
                          " block ends for " + std::to_string(blocks) +
                          " blocks; a fluid-only pool needs them (a run file of an engine before the watch?)");
-    const double crystallised_at = crystallisation(solid_fraction_series(run)).crystallised_at;
     std::vector<bool> keep(blocks);
     for (int b = 0; b < blocks; ++b) keep[b] = !(ends[b] >= crystallised_at);  // NaN: never crystallised
     return keep;
@@ -38,7 +37,9 @@ PooledBlocks pool(const std::vector<RunData>& runs, bool vacf, const PoolOptions
             throw InputError(run.path + ": another state point than " + first.path + " (" + difference +
                              "; runs are pooled per state point)");
         if (c.lag != c0.lag) throw InputError(run.path + ": another lag grid than " + first.path);
-        const std::vector<bool> keep = options.fluid_only ? fluid_blocks(run, c.blocks) : std::vector<bool>(c.blocks, true);
+        const std::vector<bool> keep = options.fluid_only
+                                         ? fluid_blocks(run, c.blocks, crystallisation(solid_fraction_series(run)).crystallised_at)
+                                         : std::vector<bool>(c.blocks, true);
         PooledBlocks::Kept kept{std::filesystem::path(run.path).filename().string(), 0, c.blocks};
         for (int b = 0; b < c.blocks; ++b) {
             if (!keep[b]) continue;

@@ -49,8 +49,9 @@ struct PooledBlocks {
 // a run lacks the block records fluid_only needs, or when no block is left.
 PooledBlocks pool(const std::vector<RunData>& runs, bool vacf, const PoolOptions& options = {});
 
-// The blocks a fluid-only pool keeps of one run: those ending before its crystallised_at.
-std::vector<bool> fluid_blocks(const RunData& run, int blocks);
+// The blocks a fluid-only pool keeps of one run: those ending before its crystallised_at (the
+// watch's, crystallisation.hpp; NaN keeps every block).
+std::vector<bool> fluid_blocks(const RunData& run, int blocks, double crystallised_at);
 
 // The totals of every block outside jackknife group `left_out` (of all blocks when left_out < 0):
 // per-lag means Σ sum / (particles × origins), indexed [lag][component].

@@ -240,10 +240,10 @@ double profile_deviation(const std::vector<double>& positions, const std::vector
 namespace {
 
 // The production blocks of a run that a fluid-only pool keeps; NaN for a file without block records.
-double fluid_block_count(const RunData& run) {
+double fluid_block_count(const RunData& run, double crystallised_at) {
     const std::size_t blocks = run.totals.block_end_time.size();
     if (blocks == 0) return std::nan("");
-    const std::vector<bool> keep = fluid_blocks(run, static_cast<int>(blocks));
+    const std::vector<bool> keep = fluid_blocks(run, static_cast<int>(blocks), crystallised_at);
     return static_cast<double>(std::count(keep.begin(), keep.end(), true));
 }
 
@@ -301,7 +301,7 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               t.pressure[1], t.pressure_xy_error, t.collision_frequency, 1.0 / t.collision_frequency,
                               enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
                               q6 > crystallised_q6 ? 1.0 : 0.0, watch.production_max, watch.crystallised_at,
-                              fluid_block_count(run), static_cast<double>(t.overlaps), t.max_overlap,
+                              fluid_block_count(run, watch.crystallised_at), static_cast<double>(t.overlaps), t.max_overlap,
                               density_contrast(t.final_positions, t.box_length),
                               std::sqrt(9.0 / static_cast<double>(s.particles)),
                               profile_deviation(t.final_positions, t.final_velocities, t.box_length, s.shear_rate),

@@ -81,6 +81,8 @@ def pooled_record(records):
     out = {'seeds': [int(r['seed']) for r in records], 'replicas': len(records)}
     for key, first in records[0].items():
         values = [r[key] for r in records]
+        if key == 'seed':
+            continue  # a mean of seeds means nothing: `seeds` lists them
         if not isinstance(first, float):
             out[key] = first
         elif key in POOLED_SUMS:

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "blocks.hpp"
+#include "crystallisation.hpp"
 #include "delaunay.hpp"
 #include "fit.hpp"
 #include "order.hpp"
@@ -176,7 +177,8 @@ TEST(Analysis, FluidOnlyPoolingDropsTheBlocksAfterCrystallisation) {
     mid.totals.solid_fraction.step.insert(mid.totals.solid_fraction.step.begin() + 1, 1);
     mid.totals.solid_fraction.value.insert(mid.totals.solid_fraction.value.begin() + 1, 0.3);
     EXPECT_EQ(analysis::pool({mid}, false, {.fluid_only = true}).blocks, 1);
-    EXPECT_EQ(analysis::fluid_blocks(mid, 3), (std::vector<bool>{true, false, false}));
+    EXPECT_EQ(analysis::fluid_blocks(mid, 3, analysis::crystallisation(analysis::solid_fraction_series(mid)).crystallised_at),
+              (std::vector<bool>{true, false, false}));
 }
 
 TEST(Analysis, FluidOnlyPoolingRefusesARunWithoutFluidBlocksOrBlockRecords) {
@@ -605,7 +607,9 @@ TEST(Order, DelaunayBondsFromTheImageMarginEqualThoseFromAllImages) {
                     const auto fast = analysis::periodic_delaunay(u, v, L, shift);
                     const auto full = analysis::periodic_delaunay(u, v, L, shift, INFINITY);
                     ASSERT_EQ(fast.size(), full.size()) << "L " << L << " density " << density << " shift " << shift;
-                    if (n >= 16) EXPECT_EQ(static_cast<int>(full.size()), 3 * n) << "a periodic triangulation has 3 V edges";
+                    if (n >= 16) {
+                        EXPECT_EQ(static_cast<int>(full.size()), 3 * n) << "a periodic triangulation has 3 V edges";
+                    }
                     for (std::size_t b = 0; b < full.size(); ++b) {
                         EXPECT_EQ(fast[b].a, full[b].a);
                         EXPECT_EQ(fast[b].b, full[b].b);
