@@ -216,7 +216,8 @@ $(P)/tables/timing.tsv: $(RUNS) $(EDSTAT)
 
 # Fits of psi (windows from the preset's [fits]). Sheared runs against the strain: an exponential
 # where psi stands three errors above zero, and a power law on the tail (from where psi falls
-# below sheared_tail_below). Elastic runs: a power law of |psi| on the window elastic_tail (in tau).
+# below sheared_tail_below). Elastic runs: a power law of |psi| on the window elastic_tail (in tau),
+# or the set's own in elastic_tail_by_set.
 $(SHEARED:%=$(P)/tables/fit-exp-%.tsv): $(P)/tables/fit-exp-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT)
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model exp --auto -o tables/fit-exp-$*.tsv
 
@@ -224,7 +225,7 @@ $(SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tabl
 	$(STAT) fit tables/vacf-$*.tsv --column psi --x shear_strain --model power --auto --below $(PRESET_SHEARED_TAIL_BELOW) -o tables/fit-power-$*.tsv
 
 $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv): $(P)/tables/fit-tail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
-	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(PRESET_ELASTIC_TAIL) -o tables/fit-tail-$*.tsv
+	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(or $(PRESET_ELASTIC_TAIL_$*),$(PRESET_ELASTIC_TAIL)) -o tables/fit-tail-$*.tsv
 
 # The stability map: a summary of the outcome runs that completed, then each run's verdict.
 $(P)/tables/stability-runs.tsv: $(OUTCOMES) $(EDSTAT)

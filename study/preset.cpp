@@ -387,23 +387,43 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
     return figure_names;
 }
 
-// The fit windows: the tail of the elastic |psi| (t in tau) and where the sheared psi's tail begins.
-void add_fits(MakeFragment& mk, const toml::table* fits, const std::string& preset) {
-    const toml::table no_fits;
-    for (const auto& [key, value] : fits ? *fits : no_fits)
-        if (key != "elastic_tail" && key != "sheared_tail_below")
-            throw PresetError(preset + ": fits." + printable(std::string(key.str())) +
-                              " is not a fit setting (allowed: elastic_tail, sheared_tail_below)");
-    const toml::array* tail = fits ? (*fits)["elastic_tail"].as_array() : nullptr;
+// A window [t1, t2] of the elastic |psi|'s tail (in tau) from `where`, as make's t1:t2.
+std::pair<std::string, std::string> tail_window(const toml::node* node, const std::string& where) {
+    const toml::array* tail = node ? node->as_array() : nullptr;
     const auto t1 = tail && tail->size() == 2 ? (*tail)[0].value<double>() : std::nullopt;
     const auto t2 = tail && tail->size() == 2 ? (*tail)[1].value<double>() : std::nullopt;
     if (!t1 || !t2 || !(*t1 > 0 && *t2 > *t1 && std::isfinite(*t2)))
-        throw PresetError(preset + ": fits.elastic_tail must be [t1, t2] with 0 < t1 < t2 (in tau)");
+        throw PresetError(where + " must be [t1, t2] with 0 < t1 < t2 (in tau)");
+    return {scalar_text(toml::value<double>(*t1), "t1"), scalar_text(toml::value<double>(*t2), "t2")};
+}
+
+// The fit windows: the tail of the elastic |psi| (t in tau), for every set or, in
+// elastic_tail_by_set, for one (a box-limited window depends on N), and where the sheared psi's
+// tail begins.
+void add_fits(MakeFragment& mk, const toml::table* fits, const std::vector<std::string>& set_names,
+              const std::string& preset) {
+    const toml::table no_fits;
+    for (const auto& [key, value] : fits ? *fits : no_fits)
+        if (key != "elastic_tail" && key != "elastic_tail_by_set" && key != "sheared_tail_below")
+            throw PresetError(preset + ": fits." + printable(std::string(key.str())) +
+                              " is not a fit setting (allowed: elastic_tail, elastic_tail_by_set, sheared_tail_below)");
+    const auto [t1, t2] = tail_window(fits ? (*fits)["elastic_tail"].node() : nullptr, preset + ": fits.elastic_tail");
+    mk.assign_range("PRESET_ELASTIC_TAIL", t1, t2);
+    const toml::node* by_set = fits ? (*fits)["elastic_tail_by_set"].node() : nullptr;
+    if (by_set && !by_set->is_table())
+        throw PresetError(preset + ": fits.elastic_tail_by_set must be a table of set = [t1, t2]");
+    if (by_set)
+        for (const auto& [key, value] : *by_set->as_table()) {
+            const std::string set(key.str());
+            const std::string where = preset + ": fits.elastic_tail_by_set." + printable(set);
+            if (std::find(set_names.begin(), set_names.end(), set) == set_names.end())
+                throw PresetError(where + " names a set that [runs] and [sweeps] do not define");
+            const auto [low, high] = tail_window(&value, where);
+            mk.assign_range("PRESET_ELASTIC_TAIL_" + set, low, high);
+        }
     const auto below = fits ? (*fits)["sheared_tail_below"].value<double>() : std::nullopt;
     if (!below || !(*below > 0 && *below < 1))
         throw PresetError(preset + ": fits.sheared_tail_below must be a number in (0, 1)");
-    mk.assign_range("PRESET_ELASTIC_TAIL", scalar_text(toml::value<double>(*t1), "t1"),
-                    scalar_text(toml::value<double>(*t2), "t2"));
     mk.assign("PRESET_SHEARED_TAIL_BELOW", scalar_text(toml::value<double>(*below), "below"));
 }
 
@@ -461,7 +481,7 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     mk.assign("PRESET_REPORT", doc["report"].value_or(true) ? "yes" : "");
     for (const auto& [sweep, sweep_members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, sweep_members);
     mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), set_names, preset));
-    add_fits(mk, doc["fits"].as_table(), preset);
+    add_fits(mk, doc["fits"].as_table(), set_names, preset);
 
     files.push_back({"sets.tsv", "# the runs of preset " + name +
                                      " and the state point (set of replicas) each is pooled into, written by edpreset: run, set\n" +

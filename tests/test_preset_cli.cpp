@@ -178,7 +178,8 @@ TEST_F(Preset, ReplicasBecomeRunsPooledUnderTheirSet) {
                                                    "[runs.a]\nreplicas = 12\nfluid_only = true\njackknife = \"runs\"\n"
                                                    "[runs.b]\nrun.seed = 3\nreplicas = 2\n[runs.c]\nrun.seed = 9\n"
                                                    "[figures]\nf = [\"a\", \"c\"]\n"
-                                                   "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\n");
+                                                   "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\n"
+                                                   "elastic_tail_by_set = { b = [2.5, 7.0] }\n");
     const Outcome o = edpreset(preset, dir_ / "out");
     ASSERT_EQ(o.status, 0) << o.err;
     for (int k = 1; k <= 12; ++k) {
@@ -193,7 +194,8 @@ TEST_F(Preset, ReplicasBecomeRunsPooledUnderTheirSet) {
     EXPECT_FALSE(fs::exists(dir_ / "out/configs/a.toml"));
     const std::string mk = read_text(dir_ / "out/preset.mk");
     for (const char* line : {"PRESET_SETS := a b c\n", "PRESET_MEMBERS_b := b-r1 b-r2\n", "PRESET_FLUID_ONLY := a\n",
-                             "PRESET_JACKKNIFE_RUNS := a\n", "PRESET_FIGURE_f := a c\n"})
+                             "PRESET_JACKKNIFE_RUNS := a\n", "PRESET_FIGURE_f := a c\n", "PRESET_ELASTIC_TAIL := 0.3:3.0\n",
+                             "PRESET_ELASTIC_TAIL_b := 2.5:7.0\n"})
         EXPECT_NE(mk.find(line), std::string::npos) << "no '" << line << "' in:\n" << mk;
     EXPECT_NE(mk.find("PRESET_RUNS := a-r01 a-r02 "), std::string::npos) << mk;
     EXPECT_EQ(mk.find("PRESET_MEMBERS_c"), std::string::npos) << "a run without replicas is its own set:\n" << mk;
@@ -391,6 +393,9 @@ TEST_F(Preset, WrongTypesAndUnknownKeysAreRefused) {
         {runs + "[figures]\nfig3a = [3]\n" + fits, {"figures.fig3a"}},
         {runs + "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\ncolour = 1\n", {"fits.colour"}},
         {runs + "[fits]\nelastic_tail = [0.3, inf]\nsheared_tail_below = 0.1\n", {"fits.elastic_tail"}},
+        {runs + fits + "elastic_tail_by_set = 3\n", {"fits.elastic_tail_by_set", "set = [t1, t2]"}},
+        {runs + fits + "elastic_tail_by_set = { b = [1.0, 2.0] }\n", {"fits.elastic_tail_by_set.b", "names a set"}},
+        {runs + fits + "elastic_tail_by_set = { a = [2.0, 1.0] }\n", {"fits.elastic_tail_by_set.a", "0 < t1 < t2"}},
         {"[runs.a]\nrun.\"seed = 5\\nparticles\" = 1\n" + fits, {"runs.a", "config key"}},
         {"[runs.a]\n\"run]\\n[system\".seed = 1\n" + fits, {"runs.a", "config key"}},
         {"[runs.a]\nrun.seed = [1]\n" + fits, {"runs.a: run.seed"}},
