@@ -246,8 +246,18 @@ RUN_TABLES := $(foreach kind,vacf msd q6,$(ANALYSED:%=$(P)/tables/$(kind)-%.tsv)
 FIT_TABLES := $(foreach kind,exp power,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv)) \
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
 STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/tables/stability-runs.tsv)
+
+# The tails (a preset with tails_* figures): psi(3) against its t^-3/2 continuation per set, the
+# verdict per phi and the elastic baseline, from every set's vacf table, the elastic tail fits and
+# the summary (study/tails.py).
+TAILS_FIGURES := $(filter tails_%,$(PRESET_FIGURES))
+TAILS_TABLES := $(if $(TAILS_FIGURES),$(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv)
+$(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv &: $(ANALYSED:%=$(P)/tables/vacf-%.tsv) \
+    $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv) $(P)/tables/summary.tsv study/tails.py study/hard_spheres.py study/tables.py
+	$(PYTHON) study/tails.py $(P)
+
 # Every table the figures and the report read; the hash manifest lists exactly these.
-HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv $(STABILITY_TABLES)
+HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv $(STABILITY_TABLES) $(TAILS_TABLES)
 
 # ---------------------------------------------------------------- figures
 
@@ -265,6 +275,12 @@ FIGURE_TABLES_fig3a_protocol = $(PRESET_FIGURE_fig3a_protocol:%=$(P)/tables/vacf
 FIGURE_SCRIPT_fig3a_protocol = fig3a
 FIGURE_TABLES_starts = $(PRESET_FIGURE_starts:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_starts:%=$(P)/tables/fit-tail-%.tsv)
 FIGURE_SCRIPT_starts = fig3a
+# The tails figures: tails_psi_* (psi and its local exponent per N) and tails_components_* read
+# tails.tsv and their sets' vacf tables, tails_elastic tails-elastic.tsv and its sets'.
+tails_script = $(if $(filter tails_psi_%,$(1)),tails_psi,$(if $(filter tails_components_%,$(1)),tails_components,tails_elastic))
+tails_table = $(P)/tables/$(if $(filter tails_elastic%,$(1)),tails-elastic,tails).tsv
+$(foreach f,$(TAILS_FIGURES),$(eval FIGURE_SCRIPT_$(f) := $(call tails_script,$(f))) \
+  $(eval FIGURE_TABLES_$(f) := $(call tails_table,$(f)) $(PRESET_FIGURE_$(f):%=$(P)/tables/vacf-%.tsv)))
 FIGURE_TABLES_stability = $(P)/tables/stability.tsv
 FIGURE_TABLES_cost_error = $(P)/tables/cost_error.tsv
 # Figures every preset with such runs gets: the stability map (outcome sweeps), cost against error (ladders).
@@ -289,8 +305,13 @@ METHODS := $(OUT)/methods
 METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METHODS)/tables/summary.tsv \
                     $(METHODS)/tables/cost_error.tsv $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf \
                     $(METHODS)/figures/cost_error.pdf $(METHODS)/ladders.tsv $(METHODS)/sets.tsv)
-$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv $(METHODS_INPUTS)
-	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),$(METHODS))
+# The tails section shows the largest tails preset built (tails-cluster, else tails), if any.
+TAILS_BUILT := $(firstword $(foreach t,tails-cluster tails,$(if $(wildcard $(OUT)/$(t)/tables/tails-verdict.tsv),$(OUT)/$(t))))
+TAILS_INPUTS := $(if $(TAILS_BUILT),$(wildcard $(TAILS_BUILT)/tables/tails*.tsv $(TAILS_BUILT)/figures/tails_*.pdf))
+$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/tails_report.py study/hard_spheres.py \
+    study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv $(METHODS_INPUTS) $(TAILS_INPUTS)
+	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),--methods $(METHODS)) \
+	  $(if $(TAILS_BUILT),--tails $(TAILS_BUILT))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pandoc report.filled.md --columns=150 --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
 	mv $(P)/report.partial.pdf $@

@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """Fills the report template (study/report.md) with numbers from a preset's tables.
 
-    report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md [METHODS_DIR]
+    report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md [--methods DIR] [--tails DIR]
 
 The template's `{{key}}` placeholders are replaced by values computed here from the tables in
 PRESET_DIR/tables and the configs in PRESET_DIR/configs; `{{table:name}}` by a Markdown table.
 A placeholder this script cannot fill is an error: no number in the report is typed by hand.
 The claims of the paper are judged here, each with the rule used stated beside the verdict; the
-methods preset's sections come from methods_report.py, tables are read by tables.py.
+methods preset's sections come from methods_report.py, the tails preset's from tails_report.py
+(each "Not built" without its directory), tables are read by tables.py.
 """
+import argparse
 import math
 import re
 import subprocess
@@ -16,27 +18,18 @@ import sys
 import tomllib
 from pathlib import Path
 
+from hard_spheres import sound_crossing_time
 from methods_report import Methods
+from tails_report import Tails
 from tables import Table, ladder_groups, make_list, markdown_table, number, phi_text, pooled_record, set_members, with_error
 
 
-def sound_crossing_time(phi, particles, temperature=1.0):
-    """L / c: the time a sound wave takes to cross the box, with the adiabatic sound speed of the
-    Carnahan-Starling fluid, c^2 = T [d(phi Z)/d phi + (2/3) Z^2] (hard spheres: P = rho T Z, c_v = 3/2)."""
-    def z(x):
-        return (1 + x + x * x - x ** 3) / (1 - x) ** 3
-    h = 1e-6
-    d_phi_z = ((phi + h) * z(phi + h) - (phi - h) * z(phi - h)) / (2 * h)
-    c = math.sqrt(temperature * (d_phi_z + 2.0 / 3.0 * z(phi) ** 2))
-    box = (particles * math.pi / (6 * phi)) ** (1 / 3)
-    return box / c
-
-
 class Study:
-    def __init__(self, directory, preset, methods=None):
+    def __init__(self, directory, preset, methods=None, tails=None):
         self.dir = Path(directory)
         self.preset = preset
         self.methods = Path(methods) if methods else None
+        self.tails = Tails(tails) if Tails.built(tails) else None
         tables = self.dir / 'tables'
         # Tables are per set (a state point: one run, or replicas pooled); summary rows per run.
         self.members = set_members(self.dir)
@@ -405,6 +398,8 @@ class Study:
                   lambda r: f"peak of $\\rho(y)/\\bar\\rho - 1$ = {with_error(self.q6[r]['xz']['layering_peak'], self.q6[r]['xz']['layering_peak_err'])}",
                   lambda r: not layered(r),
                   'no 0.05 d bin of $\\rho(y)$ more than 20 % and 5 errors above the mean density')
+        if self.tails:
+            rows.append(self.tails.decay_claim())
         rows.append(self.stress_claim())
         rows.extend(self.experiment_claims())
         return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
@@ -428,6 +423,10 @@ class Study:
         """No analytic shear-rate^(3/2) term in the stress: P_xy / shear_rate^2 of the methods preset's
         sheared ladder (phi = 0.5, e = 0.9) must not depend on N at the two largest N."""
         text = 'sheared: no $\\dot\\gamma^{3/2}$ term in the stress'
+        if self.tails:
+            return self.tails.stress_claim(text, '$P_{xy}/\\dot\\gamma^2$ of the tails preset at $\\phi$ = 0.50: the two '
+                                           'largest $N$ agree within 2 errors (the spread of 5 seeds); an $N$-dependent '
+                                           'excess would be the correction')
         rule = ('$P_{xy}/\\dot\\gamma^2$ of the sheared cost-error ladder, longest run at each $N$: the two largest '
                 '$N$ agree within 2 errors (batch means of the thermo series); an $N$-dependent excess would be the '
                 'correction')
@@ -462,6 +461,9 @@ def fill(template, study):
                  'paper preset; `make all PRESET=methods` alone).*')
     for name in ('starts', 'stability', 'cost_error', 'model'):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
+    tables['section:tails'] = study.tails.section if study.tails else (
+        lambda: '*Not built: this report was made without the `tails` preset (`make all PRESET=tails`, about two '
+                'hours on two cores; then `make all` again shows it here).*')
 
     def replace(match):
         key = match.group(1).strip()
@@ -482,13 +484,16 @@ def fill(template, study):
 
 
 def main():
-    if len(sys.argv) not in (5, 6):
-        raise SystemExit('usage: report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT [METHODS_DIR]')
-    template = Path(sys.argv[1]).read_text()
-    text = fill(template, Study(sys.argv[2], sys.argv[3], sys.argv[5] if len(sys.argv) == 6 else None))
-    partial = Path(sys.argv[4] + '.partial')
+    arguments = argparse.ArgumentParser(description='Fills the report template with numbers from the tables.')
+    for name in ('template', 'preset_dir', 'preset_name', 'output'):
+        arguments.add_argument(name)
+    arguments.add_argument('--methods', help='the methods preset\'s directory (its sections)')
+    arguments.add_argument('--tails', help='a tails preset\'s directory (the large-N section)')
+    a = arguments.parse_args()
+    text = fill(Path(a.template).read_text(), Study(a.preset_dir, a.preset_name, a.methods, a.tails))
+    partial = Path(a.output + '.partial')
     partial.write_text(text)
-    partial.replace(sys.argv[4])
+    partial.replace(a.output)
 
 
 if __name__ == '__main__':

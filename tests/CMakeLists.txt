@@ -34,6 +34,10 @@ add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURREN
          ${CMAKE_SOURCE_DIR}/analysis/export_gsd.py)
 set_tests_properties(h5md_reader_opens_run_file PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
 
+# The tails analysis (study/tails.py) on synthetic tables with known answers.
+add_test(NAME tails_analysis COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tails.py ${CMAKE_SOURCE_DIR}/study)
+set_tests_properties(tails_analysis PROPERTIES LABELS unit)
+
 # Analysis tests: statistics on synthetic data, and tables of real runs.
 add_executable(analysis_tests test_analysis.cpp test_solid_order.cpp)
 target_link_libraries(analysis_tests PRIVATE analysis PkgConfig::GSL GTest::gtest_main)

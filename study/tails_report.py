@@ -1,0 +1,167 @@
+#!/usr/bin/python3
+"""The tails preset's results (study/tails.py's tables), shown in the paper's report: the section
+"Does the fast decay survive large N?", the claim it judges and P_xy / shear_rate^2 against N."""
+import math
+import tomllib
+from pathlib import Path
+
+from tables import Table, markdown_table, number, set_members, with_error
+from tails import sigmas
+
+
+class Tails:
+    """One built tails preset (tails, or the larger tails-cluster)."""
+
+    @staticmethod
+    def built(directory):
+        return bool(directory) and (Path(directory) / 'tables' / 'tails-verdict.tsv').exists()
+
+    def __init__(self, directory):
+        self.dir = Path(directory)
+        tables = self.dir / 'tables'
+        self.sheared = Table(tables / 'tails.tsv').records()
+        self.verdicts = Table(tables / 'tails-verdict.tsv').records()
+        self.elastic = Table(tables / 'tails-elastic.tsv').records()
+        self.members = set_members(self.dir)
+        timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
+        self.cpu_seconds = sum(timing[r]['wall_s'] for runs in self.members.values() for r in runs)
+        self.configs = {s: tomllib.loads((self.dir / 'configs' / f'{runs[0]}.toml').read_text())
+                        for s, runs in self.members.items()}
+        self.collisions = sum((c['run']['equilibration'] + c['run']['production']) * c['system']['particles']
+                              * len(self.members[s]) for s, c in self.configs.items())
+
+    def figure(self, name):
+        return f'../{self.dir.name}/figures/{name}.pdf'
+
+    def figures(self, prefix):
+        return sorted(p.stem for p in (self.dir / 'figures').glob(prefix + '*.pdf'))
+
+    def length(self, s):
+        c = self.configs[s]
+        return (f"{len(self.members[s])} x ({number(c['run']['equilibration'])} + {number(c['run']['production'])})")
+
+    def ratio_table(self):
+        rows = [[f"{r['phi']:.2f}", str(int(r['N'])), self.length(r['set']), with_error(r['psi_1'], r['psi_1_err']),
+                 with_error(r['psi_3'], r['psi_3_err']), with_error(r['ratio'], r['ratio_err']),
+                 f"{number(r['ratio_lo'])} .. {number(r['ratio_hi'])}", with_error(r['alpha_1_3'], r['alpha_1_3_err']),
+                 number(r['t_nu'], 2), number(r['L_over_c'], 2)]
+                for r in sorted(self.sheared, key=lambda r: (r['phi'], r['N']))]
+        return markdown_table(['$\\phi$', '$N$', 'seeds x (equil. + prod.)', '$\\psi(\\dot\\gamma t = 1)$',
+                               '$\\psi(3)$', '$R$', '95 %', '$\\alpha_{1,3}$', '$t_\\nu$', '$L/c$'], rows)
+
+    def verdict_table(self):
+        rows = [[f"{v['phi']:.2f}", str(int(v['N'])), with_error(v['ratio'], v['ratio_err']), number(v['sigmas_below_1'], 2),
+                 '--' if math.isnan(v['N_next']) else str(int(v['N_next'])),
+                 '--' if math.isnan(v['N_next']) else with_error(v['ratio_next'], v['ratio_next_err']),
+                 number(v['sigmas_apart'], 2), v['verdict'].replace('t^-3/2', '$t^{-3/2}$')] for v in self.verdicts]
+        return markdown_table(['$\\phi$', 'largest $N$', '$R$', '$\\sigma$ below 1', 'next $N$', 'its $R$',
+                               '$\\sigma$ apart', 'verdict'], rows)
+
+    def elastic_table(self):
+        rows = [[str(int(r['N'])), self.length(r['set']), f"{number(r['window_from'])} .. {number(r['window_to'])}",
+                 f"{number(r['rule_from'])} .. {number(r['rule_to'])}", with_error(r['alpha'], r['alpha_err']),
+                 f"{number(r['alpha_lo'])} .. {number(r['alpha_hi'])}", number(r['alpha_syst'], 2),
+                 with_error(r['amplitude_ratio'], r['amplitude_ratio_err']), 'yes' if r['passes'] == 1 else 'no']
+                for r in sorted(self.elastic, key=lambda r: r['N'])]
+        return markdown_table(['$N$', 'seeds x (equil. + prod.)', 'window ($\\tau$)', 'rule\'s window', '$\\alpha$',
+                               '95 %', 'window syst.', '$\\psi / \\psi_{MC}$', 'passes'], rows)
+
+    def stress_table(self):
+        rows = [[f"{r['phi']:.2f}", str(int(r['N'])), with_error(r['Pxy_over_shear2'], r['Pxy_over_shear2_err']),
+                 number(r['T_over_shear2'])] for r in sorted(self.sheared, key=lambda r: (r['phi'], r['N']))]
+        return markdown_table(['$\\phi$', '$N$', '$P_{xy}/\\dot\\gamma^2$', '$T/\\dot\\gamma^2$'], rows)
+
+    def by_phi(self, phi):
+        return sorted((r for r in self.sheared if abs(r['phi'] - phi) < 1e-9), key=lambda r: r['N'])
+
+    def box_statement(self):
+        """Plainly: is the N = 500 decay (the paper's) a box effect? Compared at each phi between the
+        smallest and the largest N: their R more than 2 combined errors apart."""
+        lines = []
+        for v in self.verdicts:
+            rows = self.by_phi(v['phi'])
+            small, large = rows[0], rows[-1]
+            if small is large:
+                continue
+            apart = sigmas(large['ratio'] - small['ratio'], math.hypot(small['ratio_err'], large['ratio_err']))
+            decay = (f"$R$ = {with_error(small['ratio'], small['ratio_err'])} at $N$ = {int(small['N'])} and "
+                     f"{with_error(large['ratio'], large['ratio_err'])} at $N$ = {int(large['N'])} ({number(apart, 2)} "
+                     f"errors apart)")
+            if apart > 2:
+                what = (f'the $N$ = {int(small["N"])} decay is faster than the large box\'s: part of it is the box')
+            elif apart < -2:
+                what = f'the large box decays faster than $N$ = {int(small["N"])}'
+            else:
+                what = f'no size effect between $N$ = {int(small["N"])} and {int(large["N"])} at this precision'
+            lines.append(f"- $\\phi$ = {v['phi']:.2f}: {decay}; {what}; verdict: {v['verdict'].replace('t^-3/2', '$t^{-3/2}$')}.")
+        return '\n'.join(lines)
+
+    def section(self):
+        psi_figures = self.figures('tails_psi_')
+        seeds = ' or '.join(sorted({str(len(m)) for m in self.members.values()}))
+        blocks = ' or '.join(sorted({str(c['run']['blocks']) for c in self.configs.values()}))
+        parts = [
+            f'The `{self.dir.name}` preset: {len(self.sheared)} sheared state points ($e$ = 0.9, $\\dot\\gamma$ = 1) '
+            f'and {len(self.elastic)} elastic ones at rest, each {seeds} seeds from a compressed fluid, '
+            f'{number(self.collisions)} collisions in all; the runs took {number(self.cpu_seconds / 3600, 2)} CPU hours '
+            '(the sum of their wall times; `timing.tsv`). Errors are delete-one-block jackknife errors over the '
+            f'pooled blocks ({seeds} seeds x {blocks} blocks), intervals Student $t$.',
+            'The test: $R = \\psi(\\dot\\gamma t = 3) / [\\psi(1)\\,3^{-3/2}]$, $\\psi$ at strain 3 over its '
+            '$t^{-3/2}$ continuation from strain 1 ($R < 1$: faster than $t^{-3/2}$; '
+            '$\\alpha_{1,3} = 3/2 - \\ln R / \\ln 3$, the mean exponent in between). The verdict rule: '
+            '"faster than $t^{-3/2}$ in the large-$N$ limit" if, at the largest $N$, $R$ lies at least 3 errors '
+            'below 1 and the two largest $N$ agree within 2 combined errors; "not decided: the box still matters" '
+            'otherwise.',
+        ]
+        for name in psi_figures:
+            parts.append(f'![$\\psi$ against the strain for every $N$ (bands: one error), the $t^{{-3/2}}$ continuation '
+                         f'from strain 1 of the largest $N$ (dashed), and right the local exponent. Ticks: $t_\\nu = '
+                         f'L^2/(4\\pi^2(\\nu + D))$ (bottom; the slowest transverse box mode, $\\nu = -P_{{xy}}/'
+                         f'(\\dot\\gamma\\rho)$ measured) and $L/c$ (top). What to see: whether the tail moves with '
+                         f'$N$, and where it ends against the box times.]({self.figure(name)})')
+        parts.append(self.ratio_table())
+        parts.append(self.verdict_table())
+        parts.append('What the data say about the paper\'s $N$ = 500:\n\n' + self.box_statement())
+        for name in self.figures('tails_components_'):
+            parts.append(f'![$\\psi_{{xx}}$ (flow), $\\psi_{{yy}}$ (gradient) and $\\psi_{{zz}}$ (vorticity) for every '
+                         f'$N$. What to see: the theories give the flow plane and the vorticity direction different '
+                         f'exponents (Kumaran: $t^{{-15/4}}$ and $t^{{-7/2}}$).]({self.figure(name)})')
+        parts.append('**The elastic baseline** ($\\phi$ = 0.20 at rest). $\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$ '
+                     'on the preset\'s window, beside the rule\'s window [15 mean free times, min($L/c$, $t_\\nu$)] '
+                     'recomputed from the measured mean free time and $D$; the amplitude as the least-squares factor '
+                     'on the mode-coupling tail $\\psi_{MC} = (2/(3n))[4\\pi(D + \\nu)t]^{-3/2}$ ($D$ measured, $\\nu$ '
+                     'Enskog\'s). Pass: $|\\alpha - 3/2| \\le 0.10$ and the amplitude within 20 %.')
+        for name in self.figures('tails_elastic'):
+            parts.append(f'![$\\psi$ of elastic spheres at rest, $\\phi$ = 0.20, for every $N$, with the mode-coupling '
+                         f'tail (dashed) and the fit windows (ticks). What to see: a $t^{{-3/2}}$ stretch at the '
+                         f'mode-coupling amplitude, ended by the box.]({self.figure(name)})')
+        parts.append(self.elastic_table())
+        parts.append('**The stress against $N$.** An analytic $\\dot\\gamma^{3/2}$ correction to the stress would show '
+                     'as an $N$-dependent excess of $P_{xy}/\\dot\\gamma^2$ (errors: the spread of the seeds).')
+        parts.append(self.stress_table())
+        return '\n\n'.join(parts)
+
+    def decay_claim(self):
+        """The claims table's row: sheared psi decays faster than t^-3/2, in the large-N limit."""
+        shown = '; '.join(f"{v['phi']:.2f}, $N$ = {int(v['N'])}: $R$ = {with_error(v['ratio'], v['ratio_err'])}"
+                          for v in self.verdicts)
+        decided = [v for v in self.verdicts if v['verdict'].startswith('faster')]
+        if len(decided) == len(self.verdicts):
+            verdict = 'supported at every $\\phi$'
+        elif decided:
+            verdict = ('supported at $\\phi$ = ' + ', '.join(f"{v['phi']:.2f}" for v in decided) +
+                       '; not decided at the others')
+        else:
+            verdict = 'not decided: the box still matters'
+        return ['sheared: $\\psi$ decays faster than $t^{-3/2}$ as $N$ grows', shown, verdict,
+                f'the tails rule (section "Does the fast decay survive large $N$?", preset `{self.dir.name}`)']
+
+    def stress_claim(self, text, rule):
+        """P_xy / shear_rate^2 at phi = 0.50: the two largest N agree within 2 errors."""
+        rows = self.by_phi(0.5) or self.by_phi(self.sheared[0]['phi'])
+        shown = '; '.join(f"$N$ = {int(r['N'])}: {with_error(r['Pxy_over_shear2'], r['Pxy_over_shear2_err'])}" for r in rows)
+        if len(rows) < 2:
+            return [text, shown, 'untestable here: fewer than two sizes', rule]
+        a, b = rows[-2], rows[-1]
+        same = abs(a['Pxy_over_shear2'] - b['Pxy_over_shear2']) < 2 * math.hypot(a['Pxy_over_shear2_err'], b['Pxy_over_shear2_err'])
+        return [text, shown, 'supported' if same else f"differs: $N$ = {int(b['N'])} against {int(a['N'])}", rule]
