@@ -24,7 +24,8 @@ endforeach()
 
 add_library(engine STATIC ${CORRELATOR_KERNELS} correlator_dispatch.cpp
   calendar.cpp checkpoint.cpp compressed_start.cpp config.cpp correlator.cpp crystallisation_watch.cpp initial_state.cpp oracle.cpp
-  progress.cpp run.cpp run_file.cpp simulation.cpp start_file.cpp start_file_h5md.cpp start_file_xyz.cpp ${VERSION_SOURCE})
+  progress.cpp run.cpp run_file.cpp simulation.cpp simulation_setup.cpp simulation_observables.cpp simulation_checkpoint.cpp
+  neighbour_lists.cpp sheared_boundary.cpp start_file.cpp start_file_h5md.cpp start_file_xyz.cpp ${VERSION_SOURCE})
 add_dependencies(engine engine_version_source)
 target_include_directories(engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(engine PUBLIC common PkgConfig::GSL PkgConfig::TOMLPP)
