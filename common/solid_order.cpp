@@ -9,28 +9,6 @@ namespace common {
 
 namespace {
 
-// x rounded to the nearest integer, ties to even: std::nearbyint in the default rounding mode, but
-// inline (the baseline x86-64 has no rounding instruction, and a library call per pair dominated
-// the neighbour search) and vectorisable. Exact for |x| < 2^51, beyond which nearbyint takes over.
-inline double round_to_integer(double x) {
-    constexpr double shift = 6755399441055744.0;  // 1.5 × 2^52: the sum keeps no fraction bits
-    return std::fabs(x) < 2251799813685248.0 ? (x + shift) - shift : std::nearbyint(x);
-}
-
-}  // namespace
-
-Separation nearest_image(double dx, double dy, double dz, const PeriodicBox& box) {
-    const double L = box.length;
-    const double s = round_to_integer(dy / L);  // −1, 0 or 1 for spheres in the box: which image in y
-    dy -= s * L;
-    dx -= s * box.offset;
-    dx -= L * round_to_integer(dx / L);
-    dz -= L * round_to_integer(dz / L);
-    return {dx, dy, dz};
-}
-
-namespace {
-
 // Y_6m(θ, φ) = K_m A_m(cos θ) (sin θ e^{iφ})^m, from the associated Legendre functions with the
 // Condon–Shortley phase (GSL's convention), P_6^m(x) = F_m A_m(x) sin^m θ:
 //   P_6^0 = (1/16)(231x⁶ − 315x⁴ + 105x² − 5),  P_6^1 = −(21/8) x (33x⁴ − 30x² + 5) sin θ,

@@ -16,22 +16,9 @@
 #include <span>
 #include <vector>
 
+#include "nearest_image.hpp"
+
 namespace common {
-
-// The periodic cube of edge `length`, sheared or not: images at y ± L are shifted by ± offset in x
-// (Lees–Edwards, DESIGN.md). `offset` may be any representative modulo L.
-struct PeriodicBox {
-    double length = 0.0;
-    double offset = 0.0;
-};
-
-struct Separation {
-    double x = 0.0, y = 0.0, z = 0.0;
-};
-
-// The separation (dx, dy, dz) = r_j − r_i taken to the nearest image: first the image in y, whose
-// Lees–Edwards shift moves x, then the nearest image in x and in z. Exactly antisymmetric in i, j.
-Separation nearest_image(double dx, double dy, double dz, const PeriodicBox& box);
 
 // q_6m for m = 0..6; the m < 0 components follow from q_6,−m = (−1)^m conj(q_6m).
 using Q6m = std::array<std::complex<double>, 7>;

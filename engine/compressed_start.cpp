@@ -10,6 +10,7 @@
 #include <string>
 
 #include "calendar.hpp"
+#include "nearest_image.hpp"
 #include "simulation.hpp"
 
 namespace edmd {
@@ -125,9 +126,10 @@ private:
     std::vector<int> records_, slot_of_;
 };
 
+// The growth runs at rest: the nearest image in the unsheared cube (common/nearest_image.hpp).
 Vec3 nearest_image(Vec3 d, double box) {
-    for (int a = 0; a < 3; ++a) d[a] -= box * std::nearbyint(d[a] / box);
-    return d;
+    const common::Separation s = common::nearest_image(d.x, d.y, d.z, {box, 0.0});
+    return {s.x, s.y, s.z};
 }
 
 // Where each item goes when items are ordered by cell (cells in index order, items within a cell

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "nearest_image.hpp"
+
 namespace edmd {
 
 struct LeesEdwards {
@@ -30,6 +32,8 @@ struct LeesEdwards {
         if (!sheared()) return 0.0;
         return column_shift() * cell_width + image_speed() * (t - epoch_time);
     }
+    // The box at time t for common::nearest_image, the one nearest-image rule of the project.
+    common::PeriodicBox image_box(double t) const { return {box_length, offset(t)}; }
 };
 
 }  // namespace edmd

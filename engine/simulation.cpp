@@ -344,18 +344,13 @@ void Simulation::collide(int i, int j) {
     advance(j);
     Particle& a = particles_[i];
     Particle& b = particles_[j];
-    const double L = boundary_.box_length;
     // The nearest image of j: at contact it is 1 d away and every other image at least L - 1 > 2.
-    Vec3 dr = a.position - b.position;
+    // An image across the sheared boundary also moves at ± γ̇ L in x.
+    const common::Separation image = common::nearest_image(a.position.x - b.position.x, a.position.y - b.position.y,
+                                                           a.position.z - b.position.z, boundary_.image_box(now_));
+    const Vec3 dr = {image.x, image.y, image.z};
     Vec3 g = a.velocity - b.velocity;
-    const double s = std::nearbyint(dr.y / L);
-    dr.y -= s * L;
-    if (boundary_.sheared()) {
-        dr.x -= s * boundary_.offset(now_);
-        g.x -= s * boundary_.image_speed();
-    }
-    dr.x -= L * std::nearbyint(dr.x / L);
-    dr.z -= L * std::nearbyint(dr.z / L);
+    if (boundary_.sheared()) g.x -= image.y_images * boundary_.image_speed();
 
     const double distance2 = dot(dr, dr);
     if (distance2 < 1.0) {
