@@ -34,7 +34,7 @@ double q6m_dot(const Q6m& a, const Q6m& b);
 // q / |q|, or q unchanged when it is zero (a sphere without bonds).
 void normalise_q6m(Q6m& q);
 
-// The cut-off 1.4 d lies near the first minimum of g(r) in the dense fluid (DESIGN.md's Q6 uses
+// The cut-off 1.4 d lies near the first minimum of g(r) in the dense fluid (docs/design.md: the Q6 uses
 // the same); 0.7 and 7 are the rule's thresholds (ten Wolde et al.; this project's choice since
 // analysis/order.cpp had it).
 struct SolidRule {

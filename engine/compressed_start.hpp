@@ -1,6 +1,6 @@
 // A disordered start for dense runs: random positions at low density, grown to the target packing
 // fraction by Lubachevsky–Stillinger event-driven growth (Lubachevsky & Stillinger, J. Stat. Phys.
-// 60, 561 (1990)). An FCC start at φ ≥ 0.5 stays a superheated crystal (DESIGN.md); this one is a
+// 60, 561 (1990)). An FCC start at φ ≥ 0.5 stays a superheated crystal (docs/design.md); this one is a
 // dense disordered packing that the run's equilibration then relaxes.
 //
 // The start takes what it needs (N, the box, the growth rate, the temperature and the seed) and

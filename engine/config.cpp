@@ -279,6 +279,17 @@ void check_sampling(const RunConfig& config, const std::string& source) {
 // Hard spheres melt at φ = 0.545 (Hoover & Ree 1968; the fluid freezes from 0.494).
 constexpr double melting_packing_fraction = 0.545;
 
+Dynamics make_dynamics(const RunConfig& config) {
+    Dynamics d;
+    d.box_length = config.box_length();
+    d.restitution = config.restitution;
+    d.shear_rate = config.shear_rate;
+    d.tc_time = config.tc_time;
+    d.overlap_tolerance = config.overlap_tolerance;
+    d.neighbour_shell = neighbour_shell_for(config);
+    return d;
+}
+
 double neighbour_shell_for(const RunConfig& config) {
     const bool lists = config.shear_rate == 0.0 &&
                        (config.neighbours == "lists" || (config.neighbours == "auto" && config.packing_fraction >= 0.4));

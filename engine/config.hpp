@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "dynamics.hpp"
+
 namespace edmd {
 
 struct RunConfig {
@@ -84,6 +86,10 @@ std::string config_text(const RunConfig& config);
 // N = 256000 the optimum moved to 0.7–0.9 at φ = 0.45 and 0.5, while at 0.59 (caged) it stayed at
 // 0.4 (bench/shell.sh). Never above 0.9. Under shear, always cell lists.
 double neighbour_shell_for(const RunConfig& config);
+
+// The dynamics of the run (dynamics.hpp): its box, shear, restitution, TC time, overlap tolerance
+// and neighbour shell.
+Dynamics make_dynamics(const RunConfig& config);
 
 // Checks the cross-key rules (N = 4k³, box large enough for the cell list, ...); throws ConfigError.
 void validate(const RunConfig& config, const std::string& source);

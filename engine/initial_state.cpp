@@ -78,17 +78,6 @@ InitialState make_initial_state(const RunConfig& config, const std::function<voi
     return state;
 }
 
-Dynamics make_dynamics(const RunConfig& config) {
-    Dynamics d;
-    d.box_length = config.box_length();
-    d.restitution = config.restitution;
-    d.shear_rate = config.shear_rate;
-    d.tc_time = config.tc_time;
-    d.overlap_tolerance = config.overlap_tolerance;
-    d.neighbour_shell = neighbour_shell_for(config);
-    return d;
-}
-
 double temperature_of(double kinetic_energy, int particles) {
     return 2.0 * kinetic_energy / (3.0 * (particles - 1));
 }

@@ -34,7 +34,6 @@ std::vector<Vec3> with_temperature_and_flow(std::vector<Vec3> u, const std::vect
 
 // `growth_progress` is handed to the compressed start (see Compression::progress).
 InitialState make_initial_state(const RunConfig& config, const std::function<void(double)>& growth_progress = {});
-Dynamics make_dynamics(const RunConfig& config);
 
 // Temperature from fluctuating velocities with 3(N − 1) degrees of freedom (Σ Δu = 0 is conserved).
 double temperature_of(double kinetic_energy, int particles);

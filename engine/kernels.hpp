@@ -17,7 +17,7 @@ inline constexpr double never = std::numeric_limits<double>::infinity();
 inline bool may_meet_before(double b, double c, double horizon) { return (b < 0.0) & (c < -2.0 * b * horizon); }
 
 // Time until |dr + dv t| = 1 (contact of unit spheres), dr = r_j - r_i and dv = v_j - v_i taken at
-// the same instant; `never` when the pair is receding or misses. Round-off rule (DESIGN.md): an
+// the same instant; `never` when the pair is receding or misses. Round-off rule (docs/design.md): an
 // approaching pair that already overlaps collides now (returns 0); a receding pair never collides,
 // overlapping or not. The root is taken in the cancellation-free form c / (-b + sqrt(b^2 - a c)).
 // With a `horizon`, pairs that cannot meet before it return `never` early: the root is at least
@@ -44,7 +44,7 @@ struct CollisionOutcome {
     double normal_speed = 0.0;  // g·n, negative for an approaching pair
 };
 
-// Smooth-sphere collision with normal restitution e (DESIGN.md): n = unit vector from j to i,
+// Smooth-sphere collision with normal restitution e (docs/design.md): n = unit vector from j to i,
 // g = v_i - v_j, v_i' = v_i - ½(1+e)(g·n) n, v_j' = v_j + ½(1+e)(g·n) n, energy lost ¼(1-e²)(g·n)².
 // `separation` is r_i - r_j at contact (its length is 1 up to round-off; it is normalised here).
 inline CollisionOutcome resolve_collision(double restitution, Vec3 separation, Vec3 relative_velocity) {

@@ -1,4 +1,4 @@
-// Lees–Edwards boundary in y (DESIGN.md): the images at y ± L are displaced by ±Δ(t) in x and move
+// Lees–Edwards boundary in y (docs/design.md): the images at y ± L are displaced by ±Δ(t) in x and move
 // with ±γ̇L in x. The offset advances in "epochs": epoch m starts when γ̇ L t = m w, with w the
 // cell width, so the cell columns that face each other across the boundary change only at epoch
 // starts. Writing Δ(t) = (m mod n) w + γ̇ L (t − t_m) keeps Δ and the column bookkeeping exactly

@@ -1,5 +1,5 @@
 // The run file: one HDF5 file per run, laid out after H5MD 1.0 (de Buyl, Colberg & Höfling,
-// Comput. Phys. Commun. 185, 1546 (2014)); see DESIGN.md and docs in engine/README.md.
+// Comput. Phys. Commun. 185, 1546 (2014)); see docs/design.md and engine/README.md.
 #pragma once
 
 #include <string>

@@ -300,7 +300,7 @@ StepResult Simulation::step() {
     if (counters_.events >= next_reorder_) reorder(true);
     if (counters_.events >= next_retune_) retune_calendar();
     const int i = calendar_.top();
-    if (size() >= dynamics_.read_ahead_from && i >= 0) prefetch_ahead(i);
+    if (size() >= rule_.read_ahead_from && i >= 0) prefetch_ahead(i);
     const double t_event = i >= 0 ? calendar_.time_of(i) : never;
     const double t_shift = boundary_.next_epoch_time();
     if (i < 0 && !std::isfinite(t_shift))
@@ -357,16 +357,16 @@ void Simulation::collide(int i, int j) {
         const double overlap = 1.0 - std::sqrt(distance2);
         counters_.max_overlap = std::max(counters_.max_overlap, overlap);
         if (overlap > overlap_noise) ++counters_.overlaps;
-        if (overlap > dynamics_.overlap_tolerance) {
+        if (overlap > rule_.overlap_tolerance) {
             std::ostringstream os;
             os << "spheres " << identity_[i] << " and " << identity_[j] << " overlap by " << overlap << " d at t = " << describe_time(now_)
-               << ", beyond [run] overlap_tolerance = " << dynamics_.overlap_tolerance;
+               << ", beyond [run] overlap_tolerance = " << rule_.overlap_tolerance;
             throw SimulationError(os.str());
         }
     }
-    double restitution = dynamics_.restitution;
-    if (dynamics_.tc_time > 0.0 &&
-        (now_ - last_collision_[i] < dynamics_.tc_time || now_ - last_collision_[j] < dynamics_.tc_time))
+    double restitution = rule_.restitution;
+    if (rule_.tc_time > 0.0 &&
+        (now_ - last_collision_[i] < rule_.tc_time || now_ - last_collision_[j] < rule_.tc_time))
         restitution = 1.0;  // TC model (Luding & McNamara 1998): no dissipation within tc_time
     // Counted for grazing contacts too: should round-off keep a touching pair "approaching" in the
     // prediction but "separating" here, time would stop; the count ends that with an error.
@@ -375,7 +375,7 @@ void Simulation::collide(int i, int j) {
         last_collision_[k] = now_;
         if (rapid_collisions_[k] >= collapse_count) {
             throw SimulationError(rapid_collisions_message(identity_[k], collapse_count, collapse_interval,
-                                                           describe_time(now_), dynamics_.restitution));
+                                                           describe_time(now_), rule_.restitution));
         }
     }
     if (dot(dr, g) >= 0.0) {

@@ -21,45 +21,18 @@
 #include <array>
 #include <cstdint>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "calendar.hpp"
 #include "checkpoint.hpp"
+#include "dynamics.hpp"
 #include "huge_pages.hpp"
 #include "lees_edwards.hpp"
-#include "tuning.hpp"
 #include "vec3.hpp"
 
 namespace edmd {
-
-// What a run needs to know about the physics, independent of how its start was made.
-struct Dynamics {
-    double box_length = 0.0;
-    double restitution = 1.0;
-    double shear_rate = 0.0;
-    double tc_time = 0.0;             // TC model: e = 1 within tc_time of a sphere's previous collision
-    double overlap_tolerance = 1e-9;  // a larger overlap stops the run
-    double neighbour_shell = 0.0;     // δ > 0: neighbour lists at rest (see above); 0: cell lists
-    // From this many spheres on, events are read ahead (Simulation::prefetch_ahead): a speed knob
-    // that never changes a result. Measured on the bench machine (φ = 0.5 at rest, paired runs): at
-    // N = 32000, whose ~15 MB of state sit in the last-level cache, the extra instructions cost
-    // 4 %; at N = 108000 reading ahead gains 4 %, at 256000 14 %.
-    int read_ahead_from = cache_resident_spheres;
-};
-
-// A failure of the dynamics itself (overlap beyond tolerance, inelastic collapse): the run stops.
-// The error of a sphere that collides `count` times in a row within `interval`: inelastic collapse
-// for e < 1 (with the advice to raise e or use the TC model), round-off at an extreme time scale
-// for e = 1, where raising the restitution is no advice at all.
-std::string rapid_collisions_message(int sphere, int count, double interval, const std::string& when,
-                                     double restitution);
-
-struct SimulationError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 // The kinematic state the collision loop reads together: one 64-byte record per particle.
 struct alignas(64) Particle {
@@ -122,8 +95,15 @@ public:
     // are renumbered now and then so that neighbours in space are neighbours in memory.
     double time() const { return time_origin_ + now_; }
     double next_event_time();
-    const Dynamics& dynamics() const { return dynamics_; }
-    void set_restitution(double e) { dynamics_.restitution = e; }
+    // The dynamics as given: the box and the shear rate are the boundary's, the rest the rule's.
+    Dynamics dynamics() const {
+        Dynamics d;
+        static_cast<CollisionRule&>(d) = rule_;
+        d.box_length = boundary_.box_length;
+        d.shear_rate = boundary_.shear_rate;
+        return d;
+    }
+    void set_restitution(double e) { rule_.restitution = e; }
     const Counters& counters() const { return counters_; }
     Vec3 velocity(int id) const { return particles_[index_of_[id]].velocity; }
     std::array<std::int32_t, 3> image(int id) const { return images_[index_of_[id]]; }
@@ -139,7 +119,7 @@ public:
     void wrapped_position_at(int id, double t, Vec3& r, std::array<std::int32_t, 3>& image) const;
     Vec3 fluctuating_velocity_at(int id, double t) const;  // Δu = v − γ̇ (y − L/2) e_x
     // A trajectory coordinate whose differences are displacements with the affine part removed
-    // (DESIGN.md): x = ∫₀ᵗ Δu_x dt along every flight, y and z the unwrapped position. Continuous
+    // (docs/design.md): x = ∫₀ᵗ Δu_x dt along every flight, y and z the unwrapped position. Continuous
     // across Lees–Edwards crossings.
     Vec3 affine_free_position_at(int id, double t) const;
     // Both at time t for every sphere, as floats in columns indexed by id (the correlator's sample):
@@ -247,8 +227,8 @@ private:
     static void transfer(Archive& archive, Self& self);
     Vec3 position_of(int i, double t) const;
 
-    Dynamics dynamics_;
-    LeesEdwards boundary_;
+    CollisionRule rule_;
+    LeesEdwards boundary_;  // the one copy of the box edge and the shear rate
     LargeArray<Particle> particles_;
     LargeArray<Event> events_;
     LargeArray<Plan> plans_;

@@ -9,7 +9,9 @@ using namespace simulation_internal;
 // The fields of the dynamical state in one fixed order, for writing and for reading back alike.
 template <typename Archive, typename Self>
 void Simulation::transfer(Archive& archive, Self& s) {
-    archive.io(s.dynamics_);
+    archive.io(s.rule_);
+    archive.io(s.boundary_.box_length);
+    archive.io(s.boundary_.shear_rate);
     archive.io(s.boundary_.epoch);
     archive.io(s.boundary_.epoch_time);
     archive.io(s.time_origin_);

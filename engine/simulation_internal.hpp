@@ -67,7 +67,7 @@ inline Vec3 Simulation::position_of(int i, double t) const {
 // Along a flight Δu_x = a + b s (s = time since t0): a = v_x − γ̇ (y(t0) − L/2), b = −γ̇ v_y.
 inline std::pair<double, double> Simulation::fluctuating_x_line(const Particle& p, double t0) const {
     const double y0 = p.position.y + (t0 - p.time) * p.velocity.y;
-    return {p.velocity.x - dynamics_.shear_rate * (y0 - half_box_), -dynamics_.shear_rate * p.velocity.y};
+    return {p.velocity.x - boundary_.shear_rate * (y0 - half_box_), -boundary_.shear_rate * p.velocity.y};
 }
 
 inline double Simulation::add_kinetic_integral(const Particle& p, double t0, double t1, std::array<double, 6>& sum) const {
@@ -85,7 +85,7 @@ inline double Simulation::add_kinetic_integral(const Particle& p, double t0, dou
     return ux_integral;
 }
 
-// ∫ Δu_x dt over a flight from t0 to t1: the affine-free displacement in x (DESIGN.md).
+// ∫ Δu_x dt over a flight from t0 to t1: the affine-free displacement in x (docs/design.md).
 inline double Simulation::fluctuating_x_integral(const Particle& p, double t0, double t1) const {
     const double dt = t1 - t0;
     if (dt <= 0.0) return 0.0;

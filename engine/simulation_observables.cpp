@@ -62,7 +62,7 @@ void Simulation::observe_at(double t, const Vec3* reference, float* const veloci
         const Vec3 d = {affine_free_x_[i] + fluctuating_x_integral(p, p.time, local), r.y + images_[i][1] * L,
                         r.z + images_[i][2] * L};
         Vec3 u = p.velocity;
-        u.x -= dynamics_.shear_rate * (r.y - half_box_);
+        u.x -= boundary_.shear_rate * (r.y - half_box_);
         for (int a = 0; a < 3; ++a) {
             velocity[a][id] = static_cast<float>(u[a]);
             displacement[a][id] = static_cast<float>(d[a] - reference[id][a]);
@@ -72,7 +72,7 @@ void Simulation::observe_at(double t, const Vec3* reference, float* const veloci
 
 Vec3 Simulation::fluctuating_velocity_at(int id, double t) const {
     Vec3 u = velocity(id);
-    u.x -= dynamics_.shear_rate * (position_at(id, t).y - half_box_);
+    u.x -= boundary_.shear_rate * (position_at(id, t).y - half_box_);
     return u;
 }
 

@@ -24,16 +24,16 @@ std::string rapid_collisions_message(int sphere, int count, double interval, con
 }
 
 Simulation::Simulation(const Dynamics& dynamics, std::vector<Vec3> positions, std::vector<Vec3> velocities)
-    : dynamics_(dynamics) {
+    : rule_(dynamics) {
     if (positions.size() != velocities.size() || positions.size() < 2)
         throw std::invalid_argument("Simulation: need as many velocities as positions, and two spheres at least");
-    const double L = dynamics_.box_length;
+    const double L = dynamics.box_length;
     if (!(L >= 3.0))
         throw std::invalid_argument("Simulation: the box edge must be at least 3 d for the cell list");
     half_box_ = 0.5 * L;
     boundary_.box_length = L;
-    boundary_.shear_rate = dynamics_.shear_rate;
-    const double shell = dynamics_.neighbour_shell;
+    boundary_.shear_rate = dynamics.shear_rate;
+    const double shell = rule_.neighbour_shell;
     if (!(shell >= 0.0 && shell <= 0.9))
         throw std::invalid_argument("Simulation: the neighbour shell must be in [0, 0.9] d");
     // Lists need cells of at least 1 + δ and three of them along each edge; otherwise cells.

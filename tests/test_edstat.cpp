@@ -272,7 +272,7 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
         }
         if (first_label.empty()) first_label = line.substr(0, line.find('\t'));
     }
-    // The columns in DESIGN.md's order.
+    // The columns in the order docs/design.md gives.
     EXPECT_NE(header.find("run phi[1] restitution[1] shear_rate[1/tau] N[1] seed[1] T[m d^2/tau^2] T_over_shear2"),
               std::string::npos) << header;
     EXPECT_EQ(names.rfind("run\tphi\trestitution\tshear_rate\tN\tseed\tT\tT_over_shear2\t", 0), 0u) << names;
