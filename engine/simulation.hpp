@@ -129,8 +129,6 @@ public:
     double kinetic_energy_at(double t) const;             // ½ Σ |Δu|²
     Vec3 momentum() const;                                // Σ v (lab frame)
     Vec3 fluctuating_momentum_at(double t) const;         // Σ Δu
-    // The deepest overlap of any pair at time t, by brute force over all pairs and images (checks).
-    double deepest_overlap_at(double t) const;
 
     // Averaging over a phase: zero the sums now; read them (completed up to `now`) later.
     // The whole dynamical state, for checkpoints. restore() expects a Simulation built from the same

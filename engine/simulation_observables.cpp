@@ -98,21 +98,6 @@ Vec3 Simulation::fluctuating_momentum_at(double t) const {
     return sum;
 }
 
-double Simulation::deepest_overlap_at(double t) const {
-    const common::PeriodicBox box = boundary_.image_box(t - time_origin_);
-    double deepest = 0.0;
-    for (int i = 0; i < size(); ++i) {
-        const Vec3 ri = position_at(i, t);
-        for (int j = i + 1; j < size(); ++j) {
-            const Vec3 rj = position_at(j, t);
-            const common::Separation d = common::nearest_image(ri.x - rj.x, ri.y - rj.y, ri.z - rj.z, box);
-            const double distance2 = d.x * d.x + d.y * d.y + d.z * d.z;
-            if (distance2 < 1.0) deepest = std::max(deepest, 1.0 - std::sqrt(distance2));
-        }
-    }
-    return deepest;
-}
-
 void Simulation::begin_averaging() {
     sums_ = Accumulators{};
     sums_.start_time = time();

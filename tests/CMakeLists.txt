@@ -1,9 +1,14 @@
 include(GoogleTest)
 
+# The brute-force collision predictor, the oracle of the engine's fast paths: test code, kept out
+# of the engine library.
+add_library(brute_force_oracle STATIC oracle.cpp)
+target_link_libraries(brute_force_oracle PUBLIC engine)
+
 # Fast unit tests of kernels, calendar, config and helpers.
 add_executable(unit_tests test_kernels.cpp test_calendar.cpp test_config.cpp test_common.cpp test_lees_edwards.cpp
   test_correlator.cpp test_huge_pages.cpp)
-target_link_libraries(unit_tests PRIVATE engine GTest::gtest_main)
+target_link_libraries(unit_tests PRIVATE engine brute_force_oracle GTest::gtest_main)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 
 # Physics tests: small systems, statistical tolerances stated beside each assertion.
@@ -11,7 +16,7 @@ add_executable(physics_tests test_oracle.cpp test_conservation.cpp test_equation
   test_shear.cpp test_robustness.cpp test_observers.cpp test_compressed_start.cpp test_checkpoint.cpp
   test_independent_oracle.cpp test_crystallisation_watch.cpp)
 # (analysis only for its Q6, to judge the compressed start's structure)
-target_link_libraries(physics_tests PRIVATE engine analysis GTest::gtest_main)
+target_link_libraries(physics_tests PRIVATE engine brute_force_oracle analysis GTest::gtest_main)
 gtest_discover_tests(physics_tests PROPERTIES LABELS physics DISCOVERY_TIMEOUT 30)
 
 # Pipeline tests: the command-line contract, run as a user would.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "helpers.hpp"
+#include "oracle.hpp"
 
 using edmd::SimulationError;
 
@@ -40,7 +41,7 @@ TEST_P(DenseRun, NoOverlapBeyondRoundOff) {
     // that lost precision (e.g. the cancelling root (−b − √(b² − ac))/a) goes beyond it.
     EXPECT_EQ(sim.counters().overlaps, 0) << "collisions found overlapping by more than 1e-12 d";
     EXPECT_LT(sim.counters().max_overlap, 1e-12);
-    EXPECT_LT(sim.deepest_overlap_at(sim.time()), 1e-12);  // an independent O(N²) scan of the final state
+    EXPECT_LT(edmd::deepest_overlap_at(sim, sim.time()), 1e-12);  // an independent O(N²) scan of the final state
     std::printf("phi 0.59 e %.2f shear %.1f: max overlap %.3g d, overlaps > 1e-12 d: %lld\n", restitution,
                 shear_rate, sim.counters().max_overlap, static_cast<long long>(sim.counters().overlaps));
 }

@@ -50,4 +50,19 @@ PredictedCollision brute_force_next_collision(const Simulation& sim) {
     return best;
 }
 
+double deepest_overlap_at(const Simulation& sim, double t) {
+    const common::PeriodicBox box = {sim.dynamics().box_length, sim.offset(t)};
+    double deepest = 0.0;
+    for (int i = 0; i < sim.size(); ++i) {
+        const Vec3 ri = sim.position_at(i, t);
+        for (int j = i + 1; j < sim.size(); ++j) {
+            const Vec3 rj = sim.position_at(j, t);
+            const common::Separation d = common::nearest_image(ri.x - rj.x, ri.y - rj.y, ri.z - rj.z, box);
+            const double distance2 = d.x * d.x + d.y * d.y + d.z * d.z;
+            if (distance2 < 1.0) deepest = std::max(deepest, 1.0 - std::sqrt(distance2));
+        }
+    }
+    return deepest;
+}
+
 }  // namespace edmd

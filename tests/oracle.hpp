@@ -14,4 +14,7 @@ struct PredictedCollision {
 // The earliest collision that free flight from the engine's current state leads to.
 PredictedCollision brute_force_next_collision(const Simulation& sim);
 
+// The deepest overlap of any pair at time t, by brute force over all pairs (nearest images).
+double deepest_overlap_at(const Simulation& sim, double t);
+
 }  // namespace edmd
