@@ -12,6 +12,7 @@
 #include "calendar.hpp"
 #include "nearest_image.hpp"
 #include "simulation.hpp"
+#include "hard_spheres.hpp"
 
 namespace edmd {
 
@@ -569,7 +570,7 @@ GrowthResult grow_spheres(const std::vector<Vec3>& positions, const std::vector<
 
 CompressedStart compressed_start(int particles, const Compression& c) {
     const double L = c.box_length;
-    const double phi = particles * M_PI / (6.0 * L * L * L);
+    const double phi = common::packing_fraction(particles, L);
     CompressedStart out;
     out.start_packing_fraction = std::min(phi, 0.25);
     const double sigma0 = std::cbrt(out.start_packing_fraction / phi);

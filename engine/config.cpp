@@ -1,4 +1,5 @@
 #include "config.hpp"
+#include "hard_spheres.hpp"
 #include "start_file.hpp"
 #include "tuning.hpp"
 
@@ -217,10 +218,10 @@ std::string value_text(const RunConfig& config, const KeySpec& spec) {
 
 double RunConfig::box_length() const {
     if (start_box_length > 0.0) return start_box_length;
-    return std::cbrt(static_cast<double>(particles) * std::numbers::pi / (6.0 * packing_fraction));
+    return common::box_length(static_cast<double>(particles), packing_fraction);
 }
 
-double RunConfig::number_density() const { return 6.0 * packing_fraction / std::numbers::pi; }
+double RunConfig::number_density() const { return common::number_density(packing_fraction); }
 
 std::int64_t RunConfig::equilibration_collisions() const {
     return std::llround(equilibration * static_cast<double>(particles));
@@ -232,14 +233,10 @@ std::int64_t RunConfig::production_collisions() const {
 
 namespace {
 
-// Carnahan–Starling contact value g(1) = (1 − φ/2) / (1 − φ)³.
-double contact_value(double phi) { return (1.0 - 0.5 * phi) / std::pow(1.0 - phi, 3); }
-
 // The Enskog mean free time 1/ω, ω = 4 ρ d² g(1) √(π T), at the initial temperature: the time
 // scale against which sampling intervals and run durations are judged before a run starts.
 double enskog_mean_free_time(const RunConfig& config) {
-    return 1.0 / (4.0 * config.number_density() * contact_value(config.packing_fraction) *
-                  std::sqrt(std::numbers::pi * config.temperature));
+    return common::enskog_mean_free_time(config.packing_fraction, config.temperature);
 }
 
 // Limits on what a run stores and how often it samples, so that a config is refused at once rather
@@ -296,7 +293,7 @@ double neighbour_shell_for(const RunConfig& config) {
     if (!lists) return 0.0;
     if (config.neighbour_shell > 0.0) return config.neighbour_shell;
     const double phi = config.packing_fraction;
-    const double contact = contact_value(phi);
+    const double contact = common::carnahan_starling_contact(phi);
     const double mean_free_path = 1.0 / (std::sqrt(2.0) * std::numbers::pi * config.number_density() * contact);
     // Beyond the cache a rebuild (27 cells of centres, every old neighbour's list) misses memory
     // many times, while a scan's extra neighbours are few lines more: in a fluid wider shells pay.

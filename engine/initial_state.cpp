@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "compressed_start.hpp"
+#include "hard_spheres.hpp"
 #include "start_file.hpp"
 
 namespace edmd {
@@ -79,7 +80,7 @@ InitialState make_initial_state(const RunConfig& config, const std::function<voi
 }
 
 double temperature_of(double kinetic_energy, int particles) {
-    return 2.0 * kinetic_energy / (3.0 * (particles - 1));
+    return common::temperature(kinetic_energy, particles);
 }
 
 }  // namespace edmd

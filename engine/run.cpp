@@ -10,6 +10,7 @@
 #include "initial_state.hpp"
 #include "version.hpp"
 #include "sha256.hpp"
+#include "hard_spheres.hpp"
 
 namespace edmd {
 
@@ -291,7 +292,7 @@ ProductionAverages production_averages(const RunResult& run) {
         out.collisional_pressure[c] = sums.collisional[c] / (volume * t);
         out.pressure[c] = out.kinetic_pressure[c] + out.collisional_pressure[c];
     }
-    out.temperature = (k[0] + k[1] + k[2]) / (3.0 * (n - 1.0) * t);
+    out.temperature = (k[0] + k[1] + k[2]) / (common::degrees_of_freedom(n) * t);
     const double collisions = static_cast<double>(run.final.collisions - sums.start_collisions);
     out.collision_frequency = 2.0 * collisions / (n * t);
     out.energy_dissipated = sums.dissipated;

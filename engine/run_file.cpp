@@ -6,6 +6,7 @@
 #include "output_file.hpp"
 #include "sha256.hpp"
 #include "solid_order.hpp"
+#include "hard_spheres.hpp"
 
 namespace edmd {
 
@@ -109,7 +110,7 @@ void write_thermo(hid_t observables, const RunResult& run) {
     for (const ThermoRecord& r : run.thermo) {
         steps.push_back(r.collisions);
         times.push_back(r.time);
-        temperature.push_back(2.0 * r.kinetic_energy / (3.0 * (n - 1.0)));
+        temperature.push_back(common::temperature(r.kinetic_energy, n));
         energy.push_back(r.kinetic_energy);
         dissipated.push_back(r.sums.dissipated);
         work.push_back(shear_work(r.sums, run.config.shear_rate));

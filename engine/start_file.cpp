@@ -11,6 +11,7 @@
 #include "h5file.hpp"
 #include "output_file.hpp"
 #include "sha256.hpp"
+#include "hard_spheres.hpp"
 
 namespace edmd {
 
@@ -158,7 +159,7 @@ double packing_fraction_of_box(std::int64_t n, double L, std::optional<double> s
         probe.packing_fraction = *stated;
         if (probe.box_length() == L) return *stated;
     }
-    return static_cast<double>(n) * std::numbers::pi / (6.0 * L * L * L);
+    return common::packing_fraction(static_cast<double>(n), L);
 }
 
 std::string start_path(const RunConfig& config) {
@@ -242,7 +243,7 @@ void resolve_file_start(RunConfig& config, const StatedKeys& stated, const std::
     config.particles = n;
 
     const double L = frame.box_length;
-    const double phi = static_cast<double>(n) * std::numbers::pi / (6.0 * L * L * L);
+    const double phi = common::packing_fraction(static_cast<double>(n), L);
     if (!(phi >= 1e-3 && phi <= 0.7))
         fail(key + path + " holds " + std::to_string(n) + " spheres in a box of edge " + text_of(L) +
              " d, a packing fraction of " + text_of(phi) + "; edsim runs [0.001, 0.7]");

@@ -5,11 +5,8 @@ import math
 import tomllib
 from pathlib import Path
 
+from stability import VERDICTS
 from tables import Table, ladder_groups, markdown_table, number, phi_text, with_error
-
-
-# The stability verdicts in the order the report's table shows them (study/stability.py decides them).
-VERDICT_ORDER = ('steady', 'clustered', 'banded', 'ordered', 'collapse', 'overlap', 'failed')
 
 
 def cost_error_rows(methods_dir):
@@ -117,8 +114,8 @@ class Methods:
             counts[key] = counts.get(key, 0) + 1
         rows = []
         for tc in ('no TC', 'TC'):
-            rows.append([tc] + [str(counts.get((tc, v), 0)) for v in VERDICT_ORDER])
-        table = markdown_table(['model'] + list(VERDICT_ORDER), rows)
+            rows.append([tc] + [str(counts.get((tc, v), 0)) for v in VERDICTS])
+        table = markdown_table(['model'] + list(VERDICTS), rows)
         worst = max((row['max_overlap'] for row in self.stability if math.isfinite(row['max_overlap'])), default=float('nan'))
         paper = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
         paper_ok = all(row['verdict'] == 'steady' for row in paper)

@@ -17,6 +17,7 @@ Verdicts, in this order of precedence:
   steady     completed, uniform and disordered, with the imposed velocity profile.
 """
 import math
+import re
 import sys
 import tomllib
 from pathlib import Path
@@ -27,7 +28,16 @@ from tables import Table  # noqa: E402
 VERDICTS = ['steady', 'clustered', 'ordered', 'collapse', 'overlap', 'failed', 'banded']  # code = index
 CLUSTERED = 3.0     # density contrast / random contrast beyond which a run is called clustered
 BANDED = 3.0        # profile deviation / thermal noise beyond which a run is called banded
-ORDERED_Q6 = 0.2    # the summary's own crystallised threshold
+
+
+def crystallised_threshold(summary):
+    """The Q6 above which edstat summary calls a final state a crystal, as its notes state it (the
+    rule is edstat's, common/hard_spheres.hpp; this only quotes it)."""
+    for note in summary.notes:
+        match = re.search(r'crystallised if Q6 > ([0-9.]+)', note)
+        if match:
+            return match.group(1)
+    raise SystemExit(f'{summary.path}: no "crystallised if Q6 > ..." note (an older edstat?)')
 
 
 def verdict(outcome_lines, row):
@@ -39,7 +49,7 @@ def verdict(outcome_lines, row):
         if 'overlap' in message:
             return 'overlap', message
         return 'failed', message or f'exit status {status}'
-    if row['Q6'] > ORDERED_Q6:
+    if row['crystallised'] == 1:
         return 'ordered', ''
     if row['density_contrast'] > CLUSTERED * row['density_contrast_random']:
         return 'clustered', ''
@@ -55,10 +65,12 @@ def number(x):
 def main():
     directory, runs = Path(sys.argv[1]), sys.argv[2:]
     summary_path = directory / 'tables' / 'stability-runs.tsv'
-    completed = {r['run']: r for r in Table(summary_path).records()} if summary_path.exists() else {}
+    summary = Table(summary_path) if summary_path.exists() else None
+    completed = {r['run']: r for r in summary.records()} if summary else {}
+    ordered_q6 = crystallised_threshold(summary) if summary else '(no completed run)'
     lines = ['# study/stability.py ' + ' '.join(runs),
              '# verdict per sheared outcome run: ' + ', '.join(VERDICTS) + ' (rules in study/stability.py);',
-             f'# clustered: density_contrast > {CLUSTERED} x density_contrast_random; ordered: Q6 > {ORDERED_Q6}; '
+             f'# clustered: density_contrast > {CLUSTERED} x density_contrast_random; ordered: Q6 > {ordered_q6}; '
              f'banded: profile_deviation > {BANDED} x profile_deviation_random',
              '# code: index of the verdict in that list; T_over_shear2, Q6, max_overlap of completed runs (nan otherwise)',
              '# columns: run restitution[1] packing_fraction[1] tc_time[tau] code[1] verdict T_over_shear2[m d^2] '
