@@ -247,11 +247,11 @@ FIT_TABLES := $(foreach kind,exp power,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
 STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/tables/stability-runs.tsv)
 
-# The tails (a preset with tails_* figures): psi(3) against its t^-3/2 continuation per set, the
-# verdict per phi and the elastic baseline, from every set's vacf table, the elastic tail fits and
-# the summary (study/tails.py).
-TAILS_FIGURES := $(filter tails_%,$(PRESET_FIGURES))
-TAILS_TABLES := $(if $(TAILS_FIGURES),$(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv)
+# The tails (a preset whose figures read tails.tsv): psi(3) against its t^-3/2 continuation per
+# set, the verdict per phi and the elastic baseline, from every set's vacf table, the elastic tail
+# fits and the summary (study/tails.py).
+TAILS_TABLES := $(if $(filter tails tails-elastic,$(foreach f,$(PRESET_FIGURES),$(PRESET_FIGURE_PRESET_TABLES_$(f)))),\
+                  $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv)
 $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv &: $(ANALYSED:%=$(P)/tables/vacf-%.tsv) \
     $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv) $(P)/tables/summary.tsv study/tails.py study/hard_spheres.py study/tables.py
 	$(PYTHON) study/tails.py $(P)
@@ -262,28 +262,16 @@ HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv $(STABILITY
 # ---------------------------------------------------------------- figures
 
 # One gnuplot script per figure, called with the output stem and the tables it plots; it writes
-# the PDF (for the report) and the PNG (for a quick look).
-FIGURE_TABLES_fig3a = $(PRESET_FIGURE_fig3a:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3a:%=$(P)/tables/fit-tail-%.tsv)
-FIGURE_TABLES_fig3b = $(PRESET_FIGURE_fig3b:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3b:%=$(P)/tables/fit-exp-%.tsv)
-FIGURE_TABLES_fig4 = $(PRESET_FIGURE_fig4:%=$(P)/tables/msd-%.tsv)
-FIGURE_TABLES_components = $(PRESET_FIGURE_components:%=$(P)/tables/vacf-%.tsv)
-# The local exponent of psi, at rest and sheared side by side.
-FIGURE_TABLES_exponents = $(PRESET_FIGURE_exponents:%=$(P)/tables/vacf-%.tsv)
-# The paper's protocol at phi >= 0.5 (crystals from FCC), and the methods' disordered against FCC
-# start: drawn as Fig. 3a is.
-FIGURE_TABLES_fig3a_protocol = $(PRESET_FIGURE_fig3a_protocol:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_fig3a_protocol:%=$(P)/tables/fit-tail-%.tsv)
-FIGURE_SCRIPT_fig3a_protocol = fig3a
-FIGURE_TABLES_starts = $(PRESET_FIGURE_starts:%=$(P)/tables/vacf-%.tsv) $(PRESET_FIGURE_starts:%=$(P)/tables/fit-tail-%.tsv)
-FIGURE_SCRIPT_starts = fig3a
-# The tails figures: tails_psi_* (psi and its local exponent per N) and tails_components_* read
-# tails.tsv and their sets' vacf tables, tails_elastic tails-elastic.tsv and its sets'.
-tails_script = $(if $(filter tails_psi_%,$(1)),tails_psi,$(if $(filter tails_components_%,$(1)),tails_components,tails_elastic))
-tails_table = $(P)/tables/$(if $(filter tails_elastic%,$(1)),tails-elastic,tails).tsv
-$(foreach f,$(TAILS_FIGURES),$(eval FIGURE_SCRIPT_$(f) := $(call tails_script,$(f))) \
-  $(eval FIGURE_TABLES_$(f) := $(call tails_table,$(f)) $(PRESET_FIGURE_$(f):%=$(P)/tables/vacf-%.tsv)))
+# the PDF (for the report) and the PNG (for a quick look). The preset declares each figure's script
+# and tables ([figures.<name>] in study/presets/*.toml: preset_tables once, then each kind of
+# tables for every set), so a new figure is a script and a preset entry.
+figure_tables = $(PRESET_FIGURE_PRESET_TABLES_$(1):%=$(P)/tables/%.tsv) \
+                $(foreach kind,$(PRESET_FIGURE_TABLES_$(1)),$(PRESET_FIGURE_$(1):%=$(P)/tables/$(kind)-%.tsv))
+$(foreach f,$(PRESET_FIGURES),$(eval FIGURE_TABLES_$(f) := $(call figure_tables,$(f))) \
+  $(eval FIGURE_SCRIPT_$(f) := $(PRESET_FIGURE_SCRIPT_$(f))))
+# Figures every preset with such runs gets: the stability map (outcome sweeps), cost against error (ladders).
 FIGURE_TABLES_stability = $(P)/tables/stability.tsv
 FIGURE_TABLES_cost_error = $(P)/tables/cost_error.tsv
-# Figures every preset with such runs gets: the stability map (outcome sweeps), cost against error (ladders).
 DERIVED_FIGURES := $(if $(PRESET_OUTCOME_RUNS),stability) $(if $(LADDER),cost_error)
 FIGURES := $(PRESET_FIGURES:%=$(P)/figures/%.pdf) $(DERIVED_FIGURES:%=$(P)/figures/%.pdf)
 

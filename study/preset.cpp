@@ -362,6 +362,28 @@ SweepLists list_sweeps(const toml::table* sweeps, std::vector<ListedRun>& listed
 }
 
 // The figures' lines of the make fragment; returns the figure names.
+// A list of safe names at `where` (a figure's sets or tables), at least one unless `may_be_empty`.
+std::vector<std::string> name_list(const toml::node* node, const std::string& preset, const std::string& where,
+                                   const std::string& what, bool may_be_empty) {
+    const toml::array* list = node ? node->as_array() : nullptr;
+    if ((!list && !(may_be_empty && !node)) || (list && list->empty() && !may_be_empty))
+        throw PresetError(preset + ": " + where + " must be a" + (may_be_empty ? "" : " non-empty") + " list of " + what +
+                          "s");
+    std::vector<std::string> names;
+    if (list)
+        for (const auto& item : *list) {
+            const auto name = item.value<std::string>();
+            if (!name) throw PresetError(preset + ": " + where + " must be a list of " + what + "s (strings)");
+            require_safe_name(preset, where, what, *name);
+            names.push_back(*name);
+        }
+    return names;
+}
+
+// [figures.<name>]: the gnuplot script (figures/<script>.gp, the figure's name unless given), the
+// sets it draws, and the tables it is handed, in this order: each of `preset_tables` once
+// (tables/<t>.tsv), then each kind of `tables` for every set (tables/<kind>-<set>.tsv, all sets of
+// one kind before the next kind). So a new figure is a script and a preset entry.
 std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figures,
                                      const std::vector<std::string>& run_names, const std::string& preset) {
     std::vector<std::string> figure_names;
@@ -369,19 +391,37 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
     for (const auto& [key, value] : *figures) {
         const std::string figure(key.str());
         require_safe_name(preset, "figures", "figure name", figure);
-        const toml::array* list = value.as_array();
-        if (!list || list->empty())
-            throw PresetError(preset + ": figures." + figure + " must be a non-empty list of run names");
-        std::vector<std::string> members;
-        for (const auto& item : *list) {
-            const auto run = item.value<std::string>();
-            if (run) require_safe_name(preset, "figures." + figure, "run name", *run);
-            if (!run || std::find(run_names.begin(), run_names.end(), *run) == run_names.end())
-                throw PresetError(preset + ": figures." + figure + " names a run that [runs] and [sweeps] do not define" +
-                                  (run ? " ('" + *run + "')" : std::string()));
-            members.push_back(*run);
+        const std::string where = "figures." + figure;
+        const toml::table* entry = value.as_table();
+        if (!entry)
+            throw PresetError(preset + ": " + where + " must be a table: script, sets, tables, preset_tables");
+        for (const auto& [field, _] : *entry)
+            if (field != "script" && field != "sets" && field != "tables" && field != "preset_tables")
+                throw PresetError(preset + ": " + where + "." + printable(std::string(field.str())) +
+                                  " is not a figure setting (allowed: script, sets, tables, preset_tables)");
+        const std::vector<std::string> sets = name_list(entry->get("sets"), preset, where + ".sets", "set name", true);
+        for (const std::string& set : sets)
+            if (std::find(run_names.begin(), run_names.end(), set) == run_names.end())
+                throw PresetError(preset + ": " + where + ".sets names a set that [runs] and [sweeps] do not define ('" +
+                                  set + "')");
+        const std::vector<std::string> kinds = name_list(entry->get("tables"), preset, where + ".tables", "table kind", true);
+        const std::vector<std::string> whole =
+            name_list(entry->get("preset_tables"), preset, where + ".preset_tables", "table name", true);
+        if (kinds.empty() && whole.empty())
+            throw PresetError(preset + ": " + where + " names no table (tables = [\"vacf\", ...] per set, or preset_tables)");
+        if (!kinds.empty() && sets.empty())
+            throw PresetError(preset + ": " + where + ".tables are per set, and " + where + ".sets is empty");
+        std::string script = figure;
+        if (entry->contains("script")) {
+            const auto given = (*entry)["script"].value<std::string>();
+            if (!given) throw PresetError(preset + ": " + where + ".script must be the name of a script in figures/");
+            require_safe_name(preset, where + ".script", "script name", *given);
+            script = *given;
         }
-        mk.assign("PRESET_FIGURE_" + figure, members);
+        mk.assign("PRESET_FIGURE_" + figure, sets);
+        mk.assign("PRESET_FIGURE_SCRIPT_" + figure, script);
+        mk.assign("PRESET_FIGURE_TABLES_" + figure, kinds);
+        mk.assign("PRESET_FIGURE_PRESET_TABLES_" + figure, whole);
         figure_names.push_back(figure);
     }
     return figure_names;

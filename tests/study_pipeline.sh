@@ -149,10 +149,11 @@ sheared_tail_below = 0.1'
 run.seed = 1
 $good_fits"
   expect_error "must list at least one run" "$good_fits"
-  expect_error "figures.fig3a" "[runs.a]
+  expect_error "figures.fig3a.sets names a set" "[runs.a]
 run.seed = 1
-[figures]
-fig3a = [\"b\"]
+[figures.fig3a]
+sets = [\"b\"]
+tables = [\"vacf\"]
 $good_fits"
   expect_error "fits.elastic_tail" "[runs.a]
 run.seed = 1

@@ -86,7 +86,7 @@ std::string preset_text(const std::string& field, const std::string& value) {
     text += "[runs." + toml_string(f["run"]) + "]\nrun.seed = 1\n";
     text += "[sweeps." + toml_string(f["sweep"]) + ".vary]\n" + toml_string(f["label"]) +
             " = { key = \"system.start\", values = [" + toml_string(f["value"]) + "] }\n";
-    text += "[figures]\n" + toml_string(f["figure"]) + " = [" + toml_string(f["member"]) + "]\n";
+    text += "[figures." + toml_string(f["figure"]) + "]\nsets = [" + toml_string(f["member"]) + "]\ntables = [\"vacf\"]\n";
     text += "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\n";
     return text;
 }
@@ -94,7 +94,7 @@ std::string preset_text(const std::string& field, const std::string& value) {
 // The key each field's message must name.
 const std::map<std::string, std::string> field_keys = {
     {"base", "base"},           {"run", "runs"},         {"sweep", "sweeps"},          {"label", "sweeps.s.vary"},
-    {"value", "sweeps.s.vary.n"}, {"figure", "figures"}, {"member", "figures.fig3a"}};
+    {"value", "sweeps.s.vary.n"}, {"figure", "figures"}, {"member", "figures.fig3a.sets"}};
 
 class Preset : public ::testing::Test {
 protected:
@@ -177,7 +177,8 @@ TEST_F(Preset, ReplicasBecomeRunsPooledUnderTheirSet) {
     const fs::path preset = write("replicas.toml", "[defaults.system]\nparticles = 108\n[defaults.run]\nseed = 7\n"
                                                    "[runs.a]\nreplicas = 12\nfluid_only = true\njackknife = \"runs\"\n"
                                                    "[runs.b]\nrun.seed = 3\nreplicas = 2\n[runs.c]\nrun.seed = 9\n"
-                                                   "[figures]\nf = [\"a\", \"c\"]\n"
+                                                   "[figures.f]\nsets = [\"a\", \"c\"]\ntables = [\"vacf\", \"fit-tail\"]\n"
+                                                   "[figures.g]\nscript = \"fig3a\"\npreset_tables = [\"tails\"]\n"
                                                    "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\n"
                                                    "elastic_tail_by_set = { b = [2.5, 7.0] }\n");
     const Outcome o = edpreset(preset, dir_ / "out");
@@ -194,7 +195,10 @@ TEST_F(Preset, ReplicasBecomeRunsPooledUnderTheirSet) {
     EXPECT_FALSE(fs::exists(dir_ / "out/configs/a.toml"));
     const std::string mk = read_text(dir_ / "out/preset.mk");
     for (const char* line : {"PRESET_SETS := a b c\n", "PRESET_MEMBERS_b := b-r1 b-r2\n", "PRESET_FLUID_ONLY := a\n",
-                             "PRESET_JACKKNIFE_RUNS := a\n", "PRESET_FIGURE_f := a c\n", "PRESET_ELASTIC_TAIL := 0.3:3.0\n",
+                             "PRESET_JACKKNIFE_RUNS := a\n", "PRESET_FIGURE_f := a c\n", "PRESET_FIGURE_SCRIPT_f := f\n",
+                             "PRESET_FIGURE_TABLES_f := vacf fit-tail\n", "PRESET_FIGURE_PRESET_TABLES_f := \n",
+                             "PRESET_FIGURE_SCRIPT_g := fig3a\n", "PRESET_FIGURE_PRESET_TABLES_g := tails\n",
+                             "PRESET_FIGURES := f g\n", "PRESET_ELASTIC_TAIL := 0.3:3.0\n",
                              "PRESET_ELASTIC_TAIL_b := 2.5:7.0\n"})
         EXPECT_NE(mk.find(line), std::string::npos) << "no '" << line << "' in:\n" << mk;
     EXPECT_NE(mk.find("PRESET_RUNS := a-r01 a-r02 "), std::string::npos) << mk;
@@ -390,7 +394,12 @@ TEST_F(Preset, WrongTypesAndUnknownKeysAreRefused) {
         {runs + "[sweeps.s]\ncolour = 1\nvary.n = { key = \"run.seed\", values = [1] }\n" + fits, {"sweeps.s", "colour"}},
         {runs + "[sweeps.s.vary]\nn = { key = \"run.seed\", values = [1], colour = 1 }\n" + fits, {"sweeps.s.vary.n", "colour"}},
         {runs + "[sweeps.s.vary]\nn = { key = \"run.seed\", values = [[1]] }\n" + fits, {"sweeps.s.vary.n"}},
-        {runs + "[figures]\nfig3a = [3]\n" + fits, {"figures.fig3a"}},
+        {runs + "[figures]\nfig3a = [\"a\"]\n" + fits, {"figures.fig3a", "must be a table"}},
+        {runs + "[figures.fig3a]\nsets = [3]\ntables = [\"vacf\"]\n" + fits, {"figures.fig3a.sets"}},
+        {runs + "[figures.fig3a]\nsets = [\"a\"]\n" + fits, {"figures.fig3a", "names no table"}},
+        {runs + "[figures.fig3a]\ntables = [\"vacf\"]\n" + fits, {"figures.fig3a.tables are per set"}},
+        {runs + "[figures.fig3a]\nsets = [\"a\"]\ntables = [\"vacf\"]\ncolour = 1\n" + fits, {"figures.fig3a.colour"}},
+        {runs + "[figures.fig3a]\nsets = [\"a\"]\ntables = [\"vacf\"]\nscript = \"../x\"\n" + fits, {"figures.fig3a.script"}},
         {runs + "[fits]\nelastic_tail = [0.3, 3.0]\nsheared_tail_below = 0.1\ncolour = 1\n", {"fits.colour"}},
         {runs + "[fits]\nelastic_tail = [0.3, inf]\nsheared_tail_below = 0.1\n", {"fits.elastic_tail"}},
         {runs + fits + "elastic_tail_by_set = 3\n", {"fits.elastic_tail_by_set", "set = [t1, t2]"}},
