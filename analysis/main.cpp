@@ -9,11 +9,15 @@
 #include <cstdio>
 #include <memory>
 
+#include "correlation_tables.hpp"
 #include "fit.hpp"
+#include "fit_table.hpp"
+#include "fit_window.hpp"
 #include "h5file.hpp"
 #include "input_files.hpp"
+#include "order_table.hpp"
 #include "output_file.hpp"
-#include "reductions.hpp"
+#include "summary_table.hpp"
 #include "table_reader.hpp"
 #include "tools_version.hpp"
 
@@ -26,9 +30,9 @@ struct Options {
     std::string gr_output;
     bool gr_given = false;
     bool no_wall_clock = false;
-    std::string fit_input, fit_column, fit_model = "power", fit_window, fit_x = "t";
-    bool fit_auto = false, fit_abs = false;
-    double fit_below = INFINITY;
+    std::string fit_input, fit_column, fit_model = "power", fit_x = "t";
+    bool fit_abs = false;
+    analysis::FitWindowOptions window;
     analysis::PoolOptions pool;
     std::string jackknife = "blocks";
 };
@@ -65,10 +69,10 @@ void add_fit_command(CLI::App& app, Options& o) {
     fit->add_option("--column", o.fit_column, "the column to fit (its errors are COLUMN_err)")->required();
     fit->add_option("--model", o.fit_model, "power: A t^-alpha | exp: A exp(-t/tau) | stretched: A exp(-(t/tau)^beta)")
         ->check(CLI::IsMember({"power", "exp", "stretched"}));
-    fit->add_option("--window", o.fit_window, "t1:t2, the range of the x column to fit");
+    fit->add_option("--window", o.window.range, "t1:t2, the range of the x column to fit");
     fit->add_option("--x", o.fit_x, "the x column (default t)");
-    fit->add_flag("--auto", o.fit_auto, "fit where the column stands above three standard errors");
-    fit->add_option("--below", o.fit_below, "with --auto: start the window where the column first falls below this value (the tail)");
+    fit->add_flag("--auto", o.window.automatic, "fit where the column stands above three standard errors");
+    fit->add_option("--below", o.window.below, "with --auto: start the window where the column first falls below this value (the tail)");
     fit->add_flag("--abs", o.fit_abs, "fit the magnitude |C| (a tail that changes sign, e.g. a caged psi)");
     fit->add_option("-o,--output", o.output, "the fit table to write ('-': standard output)")->required();
 }
@@ -98,30 +102,13 @@ std::vector<std::unique_ptr<common::OutputLock>> lock_outputs(const std::vector<
     return locks;
 }
 
-std::pair<double, double> parse_window(const std::string& window) {
-    const auto colon = window.find(':');
-    double t1 = 0.0, t2 = 0.0;
-    if (colon == std::string::npos || !analysis::parse_number(window.substr(0, colon), t1) ||
-        !analysis::parse_number(window.substr(colon + 1), t2))
-        throw analysis::InputError("--window " + window + " is not of the form t1:t2");
-    return {t1, t2};
-}
-
 void run_fit(const Options& o) {
     const analysis::ReadTable input = analysis::read_table(o.fit_input);
     const auto x = input.column(o.fit_x), sigma = input.column(o.fit_column + "_err");
     auto y = input.column(o.fit_column);
     if (o.fit_abs)
         for (double& value : y) value = std::fabs(value);
-    double t1 = 0.0, t2 = INFINITY;
-    if (o.fit_auto) {
-        std::tie(t1, t2) = analysis::significant_window(x, y, sigma, o.fit_below);
-        if (t1 < 0)
-            throw analysis::InputError(o.fit_input + ": column " + o.fit_column + " never stands 3 errors above 0" +
-                                       (std::isfinite(o.fit_below) ? " below " + std::to_string(o.fit_below) : std::string()));
-    } else if (!o.fit_window.empty()) {
-        std::tie(t1, t2) = parse_window(o.fit_window);
-    }
+    const auto [t1, t2] = analysis::fit_window(o.window, x, y, sigma, o.fit_input, o.fit_column);
     const analysis::FitResult f = analysis::fit_model(o.fit_model, x, y, sigma, t1, t2);
     analysis::FitErrors errors;
     // The column's jackknife replicates (edstat vacf writes psi_jk1, psi_jk2, ...), refitted alike.

@@ -15,7 +15,7 @@
 #include "delaunay.hpp"
 #include "fit.hpp"
 #include "order.hpp"
-#include "reductions.hpp"
+#include "summary_table.hpp"
 
 using analysis::PooledBlocks;
 
