@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "crystallisation.hpp"
-#include "summary_table.hpp"  // enskog_mean_free_time: t/t_E at rest
+#include "hard_spheres.hpp"
 
 namespace analysis {
 
@@ -46,7 +46,7 @@ std::pair<Column, double> time_scale(const std::vector<RunData>& runs) {
     if (s.shear_rate > 0) return {{"shear_strain", "1"}, s.shear_rate};
     double temperature = 0.0;
     for (const RunData& run : runs) temperature += run.temperature / static_cast<double>(runs.size());
-    return {{"t_over_tE", "1"}, 1.0 / enskog_mean_free_time(s.packing_fraction, temperature)};
+    return {{"t_over_tE", "1"}, 1.0 / common::enskog_mean_free_time(s.packing_fraction, temperature)};
 }
 
 // The start both tables share: pooled blocks, the header, and the two time columns.

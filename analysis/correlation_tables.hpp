@@ -1,4 +1,4 @@
-// The correlation tables `edstat vacf` and `edstat msd` write (definitions in DESIGN.md).
+// The correlation tables `edstat vacf` and `edstat msd` write (definitions in docs/design.md).
 #pragma once
 
 #include <string>

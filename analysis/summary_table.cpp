@@ -9,15 +9,10 @@
 
 #include "blocks.hpp"
 #include "crystallisation.hpp"
+#include "hard_spheres.hpp"
 #include "order.hpp"
 
 namespace analysis {
-
-double enskog_mean_free_time(double packing_fraction, double temperature) {
-    const double rho = 6.0 * packing_fraction / std::numbers::pi;
-    const double contact = (1.0 - packing_fraction / 2.0) / std::pow(1.0 - packing_fraction, 3);
-    return 1.0 / (4.0 * rho * contact * std::sqrt(std::numbers::pi * temperature));
-}
 
 double diffusion_coefficient(const RunData& run) {
     if (run.msd.lag.empty()) return std::nan("");
@@ -94,7 +89,8 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
     table.notes = {command,
                    "one row per run; Z = P / (rho T) with P the trace/3 of the production pressure tensor; Z_CS "
                    "Carnahan-Starling (elastic runs only); mean_free_time = 1 / collision_rate per particle; "
-                   "D from the MSD slope; Q6 global Steinhardt of the final state, crystallised if Q6 > 0.2; "
+                   "D from the MSD slope; Q6 global Steinhardt of the final state, crystallised if Q6 > " +
+                       format_number(common::crystallised_q6) + "; "
                    "solid_fraction_max = the largest fraction of solid-like spheres (ten Wolde-Frenkel: q6.q6 > 0.7 "
                    "on >= 7 bonds below 1.4 d) among the crystallisation watch's records from the start of "
                    "production on; crystallised_at = the time of its first record, from t = 0 on, above " +
@@ -118,11 +114,11 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
     for (const RunData& run : runs) {
         const StatePoint& s = run.state;
         const RunTotals& t = run.totals;
-        const double rho = 6.0 * s.packing_fraction / std::numbers::pi;
+        const double rho = common::number_density(s.packing_fraction);
         const double pressure = (t.pressure[0] + t.pressure[4] + t.pressure[8]) / 3.0;
         const double phi = s.packing_fraction;
         const double z_cs = s.shear_rate == 0.0 && s.restitution == 1.0
-                                ? (1 + phi + phi * phi - phi * phi * phi) / std::pow(1 - phi, 3)
+                                ? common::carnahan_starling_z(phi)
                                 : std::nan("");
         std::vector<Point> positions(t.final_positions.size() / 3);
         for (std::size_t i = 0; i < positions.size(); ++i)
@@ -139,8 +135,8 @@ Table summary_table(const std::vector<RunData>& runs, const std::string& command
                               s.shear_rate > 0 ? run.temperature / (s.shear_rate * s.shear_rate) : std::nan(""),
                               pressure / (rho * run.temperature), z_cs, t.pressure[0], t.pressure[4], t.pressure[8],
                               t.pressure[1], t.pressure_xy_error, t.collision_frequency, 1.0 / t.collision_frequency,
-                              enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
-                              q6 > crystallised_q6 ? 1.0 : 0.0, watch.production_max, watch.crystallised_at,
+                              common::enskog_mean_free_time(phi, run.temperature), diffusion_coefficient(run), q6,
+                              q6 > common::crystallised_q6 ? 1.0 : 0.0, watch.production_max, watch.crystallised_at,
                               fluid_block_count(run, watch.crystallised_at), static_cast<double>(t.overlaps), t.max_overlap,
                               density_contrast(t.final_positions, t.box_length),
                               std::sqrt(9.0 / static_cast<double>(s.particles)),

@@ -9,13 +9,6 @@
 
 namespace analysis {
 
-// Enskog's mean free time 1 / (4 ρ g(d) √(πT)) with the Carnahan–Starling contact value (also the
-// t/t_E of the correlation tables at rest).
-double enskog_mean_free_time(double packing_fraction, double temperature);
-
-// Global Q6 above which a run's final state counts as crystallised (FCC 0.575, a fluid of 500 ~0.03).
-inline constexpr double crystallised_q6 = 0.2;
-
 // D = (1/6) d⟨|Δr|²⟩/dt, least squares over the lags in [t_max/10, t_max] with data in every block.
 double diffusion_coefficient(const RunData& run);
 
@@ -27,7 +20,7 @@ double density_contrast(const std::vector<double>& positions, double box_length)
 double profile_deviation(const std::vector<double>& positions, const std::vector<double>& velocities,
                          double box_length, double shear_rate);
 
-// One row per run, in the order of DESIGN.md's summary columns.
+// One row per run, in the order of docs/design.md's summary columns.
 Table summary_table(const std::vector<RunData>& runs, const std::string& command, bool wall_clock = true);
 
 }  // namespace analysis
