@@ -35,25 +35,21 @@ MANIFEST := figures/data-$(PRESET).sha256
 .PHONY: all study results deps build build-study check test bench-engine bench-shell bench-checkpoint bench-reference bench mutants clean verify rehash ci-study FORCE
 .DELETE_ON_ERROR:
 
-# `make all` runs the study on every core unless the caller chose the parallelism with -j. The
-# paper preset's report carries the methods preset's sections, so both presets' runs, tables and
-# figures are made first, side by side under one job server (neither waits for the other's last
-# long run with a core idle), and the report last.
+# `make all` runs the study on every core unless the caller chose the parallelism with -j. A
+# preset's report may show other presets' results (its `shows` key: the paper's shows methods), so
+# their runs, tables and figures are made first, side by side with its own under one job server
+# (none waits for another's last long run with a core idle), and the report last, with SHOWN set.
 PARALLEL = $(if $(findstring -j,$(MAKEFLAGS)),,-j$(JOBS))
 all: build-study
-ifeq ($(PRESET),paper)
-	@$(MAKE) --no-print-directory $(PARALLEL) paper-and-methods-results
-	@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=paper INCLUDE_METHODS=1 study
-else
-	@$(MAKE) --no-print-directory $(PARALLEL) study
-endif
+	@$(MAKE) --no-print-directory SKIP_BUILD=1 $(PARALLEL) results-with-shown
+	@$(MAKE) --no-print-directory SKIP_BUILD=1 study-with-shown
 
-.PHONY: paper-and-methods-results methods-results paper-results
-paper-and-methods-results: methods-results paper-results
-methods-results:
-	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=methods results
-paper-results:
-	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=paper results
+.PHONY: results-with-shown study-with-shown
+results-with-shown: $(PRESET_SHOWS:%=results-of-%) results
+results-of-%:
+	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=$* results
+study-with-shown:
+	@$(MAKE) --no-print-directory SKIP_BUILD=1 SHOWN="$(PRESET_SHOWS)" study
 
 # ---------------------------------------------------------------- setup and build
 
@@ -135,7 +131,7 @@ $(P)/preset.mk: $(PRESET_FILE) $(EDPRESET)
 	$(EDPRESET) $(PRESET_FILE) $(P)
 
 # Goals that need no preset do not read (or make) the fragment.
-NO_PRESET_GOALS := all paper-and-methods-results methods-results paper-results deps build build-study check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
+NO_PRESET_GOALS := all deps build build-study check test bench bench-engine bench-shell bench-checkpoint bench-reference mutants clean ci-study
 ifneq ($(filter-out $(NO_PRESET_GOALS),$(or $(MAKECMDGOALS),all)),)
 include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.
@@ -286,26 +282,28 @@ $(foreach figure,$(PRESET_FIGURES) $(DERIVED_FIGURES),$(eval $(call figure_rule,
 
 # The report's numbers come from the tables: report.py fills study/report.md's placeholders.
 # The PDF is reproducible: a fixed date, no creation time, no trailer id.
-# With INCLUDE_METHODS=1 (what `make all` sets for the paper preset) the report also shows the
-# methods preset's sections and depends on its results; without, it says they were not built.
+# SHOWN names presets whose results the report shows (`make all` sets it to the preset's `shows`);
+# the report then depends on their results (each preset's results.stamp). The tails section shows
+# the largest tails preset built (tails-cluster, else tails), if any. A section whose preset is not
+# there says "Not built".
 REPORT_DATE ?= 1767225600
-METHODS := $(OUT)/methods
-METHODS_INPUTS := $(if $(INCLUDE_METHODS),$(METHODS)/tables/stability.tsv $(METHODS)/tables/summary.tsv \
-                    $(METHODS)/tables/cost_error.tsv $(METHODS)/figures/stability.pdf $(METHODS)/figures/starts.pdf \
-                    $(METHODS)/figures/cost_error.pdf $(METHODS)/ladders.tsv $(METHODS)/sets.tsv)
-# The tails section shows the largest tails preset built (tails-cluster, else tails), if any.
-TAILS_BUILT := $(firstword $(foreach t,tails-cluster tails,$(if $(wildcard $(OUT)/$(t)/tables/tails-verdict.tsv),$(OUT)/$(t))))
-TAILS_INPUTS := $(if $(TAILS_BUILT),$(wildcard $(TAILS_BUILT)/tables/tails*.tsv $(TAILS_BUILT)/figures/tails_*.pdf))
+SHOWN_DIRS := $(SHOWN:%=$(OUT)/%)
+TAILS_BUILT := $(firstword $(foreach t,tails-cluster tails,$(if $(wildcard $(OUT)/$(t)/results.stamp),$(OUT)/$(t))))
+$(addsuffix /results.stamp,$(SHOWN_DIRS)):
+	@echo "report: $(@D) holds no finished results of preset $(notdir $(@D)): make results PRESET=$(notdir $(@D)) first (make all does)"; exit 1
 $(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/tails_report.py study/hard_spheres.py \
-    study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv $(METHODS_INPUTS) $(TAILS_INPUTS)
-	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(if $(INCLUDE_METHODS),--methods $(METHODS)) \
-	  $(if $(TAILS_BUILT),--tails $(TAILS_BUILT))
+    study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv \
+    $(addsuffix /results.stamp,$(SHOWN_DIRS) $(TAILS_BUILT))
+	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(addprefix --shown ,$(SHOWN_DIRS) $(TAILS_BUILT))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pandoc report.filled.md --columns=150 --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
 	mv $(P)/report.partial.pdf $@
 
 # A preset with report = false (methods) ends at its figures: the paper's report shows them.
-results: $(FIGURES) $(HASHED_TABLES) $(if $(PRESET_REPORT),$(P)/tables/timing.tsv)
+# results.stamp is newer than every one of them: what a report that shows this preset depends on.
+results: $(P)/results.stamp
+$(P)/results.stamp: $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv
+	@touch $@
 study: $(if $(PRESET_REPORT),$(P)/report.pdf,results)
 
 # ---------------------------------------------------------------- hashes

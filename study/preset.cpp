@@ -268,7 +268,7 @@ toml::table parse(const fs::path& path) {
 
 // The top-level keys of a preset file, each of the TOML type it must have.
 void check_preset_keys(const toml::table& doc, const std::string& file) {
-    check_keys(doc, {"base", "description", "report", "defaults", "runs", "sweeps", "figures", "fits"}, file);
+    check_keys(doc, {"base", "description", "report", "shows", "defaults", "runs", "sweeps", "figures", "fits"}, file);
     if (doc.contains("base") && !doc["base"].is_string()) throw PresetError(file + ": base must be a file name");
     if (doc.contains("description") && !doc["description"].is_string())
         throw PresetError(file + ": description must be a string");
@@ -519,6 +519,8 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     mk.assign("PRESET_OUTCOME_RUNS", sweeps.outcome_runs);
     mk.assign("PRESET_LADDER_RUNS", sweeps.ladder_runs);
     mk.assign("PRESET_REPORT", doc["report"].value_or(true) ? "yes" : "");
+    // The presets whose results this one's report shows: `make all` builds them alongside.
+    mk.assign("PRESET_SHOWS", name_list(doc.get("shows"), preset, "shows", "preset name", true));
     for (const auto& [sweep, sweep_members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, sweep_members);
     mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), set_names, preset));
     add_fits(mk, doc["fits"].as_table(), set_names, preset);

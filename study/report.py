@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Fills the report template (study/report.md) with numbers from a preset's tables.
 
-    report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md [--methods DIR] [--tails DIR]
+    report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md [--shown DIR ...]
 
 The template's `{{key}}` placeholders are replaced by values computed here from the tables in
 PRESET_DIR/tables and the configs in PRESET_DIR/configs; `{{table:name}}` by a Markdown table.
@@ -487,10 +487,16 @@ def main():
     arguments = argparse.ArgumentParser(description='Fills the report template with numbers from the tables.')
     for name in ('template', 'preset_dir', 'preset_name', 'output'):
         arguments.add_argument(name)
-    arguments.add_argument('--methods', help='the methods preset\'s directory (its sections)')
-    arguments.add_argument('--tails', help='a tails preset\'s directory (the large-N section)')
+    arguments.add_argument('--shown', action='append', default=[],
+                           help='the directory of a preset whose results the report shows: a methods preset '
+                                '(its sections) or a tails preset (the large-N section); repeatable')
     a = arguments.parse_args()
-    text = fill(Path(a.template).read_text(), Study(a.preset_dir, a.preset_name, a.methods, a.tails))
+    methods = next((d for d in a.shown if Methods.built(d)), None)
+    tails = next((d for d in a.shown if Tails.built(d)), None)
+    for d in a.shown:
+        if d not in (methods, tails):
+            raise SystemExit(f'report.py: --shown {d}: neither a methods nor a tails preset\'s results')
+    text = fill(Path(a.template).read_text(), Study(a.preset_dir, a.preset_name, methods, tails))
     partial = Path(a.output + '.partial')
     partial.write_text(text)
     partial.replace(a.output)

@@ -123,7 +123,7 @@ TOML
   for figure in stability cost_error starts; do
     [ -s "$work/out/methods/figures/$figure.pdf" ] || fail "figure $figure of the methods preset is missing"
   done
-  study "$work/out" -j2 INCLUDE_METHODS=1 study > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "the ci report with methods"; }
+  study "$work/out" -j2 SHOWN=methods study > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "the ci report with methods"; }
   filled="$work/out/ci/report.filled.md"
   grep -q 'Not built' "$filled" && fail "the report says the methods sections were not built"
   grep -q 'figures/stability.pdf' "$filled" || fail "the report does not show the stability map"
