@@ -462,7 +462,7 @@ def fill(template, study):
     for name in ('starts', 'stability', 'cost_error', 'model'):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
     tables['section:tails'] = study.tails.section if study.tails else (
-        lambda: '*Not built: this report was made without the `tails` preset (`make all PRESET=tails`, about two '
+        lambda: '*Not built: this report was made without the `tails` preset (`make all PRESET=tails`, about an hour '
                 'hours on two cores; then `make all` again shows it here).*')
 
     def replace(match):
