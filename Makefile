@@ -45,9 +45,7 @@ all: build-study
 	@$(MAKE) --no-print-directory SKIP_BUILD=1 study-with-shown
 
 .PHONY: results-with-shown study-with-shown
-results-with-shown: $(PRESET_SHOWS:%=results-of-%) results
-results-of-%:
-	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=$* results
+# (results-with-shown's prerequisites come from the preset: its rule follows the fragment's include.)
 study-with-shown:
 	@$(MAKE) --no-print-directory SKIP_BUILD=1 SHOWN="$(PRESET_SHOWS)" study
 
@@ -137,6 +135,11 @@ include $(P)/preset.mk
 # A preset laid over another ("base") is remade when either changes.
 $(P)/preset.mk: $(PRESET_SOURCES)
 endif
+
+# The presets this one's report shows, made beside its own results (see `all`).
+results-with-shown: $(PRESET_SHOWS:%=results-of-%) results
+results-of-%:
+	+@$(MAKE) --no-print-directory SKIP_BUILD=1 PRESET=$* results
 
 # Tables are made per state point (a set): a run, or the replicas of a run with `replicas = K`,
 # pooled. Runs whose failure is a result (a sweep with outcomes = true) are recorded, not analysed.
