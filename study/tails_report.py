@@ -5,7 +5,7 @@ import math
 import tomllib
 from pathlib import Path
 
-from tables import Table, markdown_table, number, set_members, with_error
+from tables import Table, make_list, markdown_table, number, set_members, with_error
 from tails import sigmas
 
 
@@ -32,6 +32,12 @@ class Tails:
 
     def figure(self, name):
         return f'../{self.dir.name}/figures/{name}.pdf'
+
+    def figure_phi(self, name):
+        """The packing fraction of a figure's sets, as its caption names it."""
+        sets = make_list(self.dir, 'PRESET_FIGURE_' + name)
+        phis = sorted({f"{r['phi']:.2f}" for r in self.sheared + self.elastic if r['set'] in sets})
+        return ', '.join(phis)
 
     def figures(self, prefix):
         return sorted(p.stem for p in (self.dir / 'figures').glob(prefix + '*.pdf'))
@@ -89,6 +95,9 @@ class Tails:
                      f"errors apart)")
             if apart > 2:
                 what = (f'the $N$ = {int(small["N"])} decay is faster than the large box\'s: part of it is the box')
+                if sigmas(large['ratio'] - 1, large['ratio_err']) >= 3:
+                    what += (f'; at $N$ = {int(large["N"])} $\\psi$ decays slower than $t^{{-3/2}}$ between strains 1 '
+                             f'and 3 ($\\alpha_{{1,3}}$ = {with_error(large["alpha_1_3"], large["alpha_1_3_err"])})')
             elif apart < -2:
                 what = f'the large box decays faster than $N$ = {int(small["N"])}'
             else:
@@ -114,7 +123,7 @@ class Tails:
             'otherwise.',
         ]
         for name in psi_figures:
-            parts.append(f'![$\\psi$ against the strain for every $N$ (bands: one error), the $t^{{-3/2}}$ continuation '
+            parts.append(f'![Tails at $\\phi$ = {self.figure_phi(name)}. $\\psi$ against the strain for every $N$ (bands: one error), the $t^{{-3/2}}$ continuation '
                          f'from strain 1 of the largest $N$ (dashed), and right the local exponent. Ticks: $t_\\nu = '
                          f'L^2/(4\\pi^2(\\nu + D))$ (bottom; the slowest transverse box mode, $\\nu = -P_{{xy}}/'
                          f'(\\dot\\gamma\\rho)$ measured) and $L/c$ (top). What to see: whether the tail moves with '
@@ -123,7 +132,7 @@ class Tails:
         parts.append(self.verdict_table())
         parts.append('What the data say about the paper\'s $N$ = 500:\n\n' + self.box_statement())
         for name in self.figures('tails_components_'):
-            parts.append(f'![$\\psi_{{xx}}$ (flow), $\\psi_{{yy}}$ (gradient) and $\\psi_{{zz}}$ (vorticity) for every '
+            parts.append(f'![Components at $\\phi$ = {self.figure_phi(name)}. $\\psi_{{xx}}$ (flow), $\\psi_{{yy}}$ (gradient) and $\\psi_{{zz}}$ (vorticity) for every '
                          f'$N$. What to see: the theories give the flow plane and the vorticity direction different '
                          f'exponents (Kumaran: $t^{{-15/4}}$ and $t^{{-7/2}}$).]({self.figure(name)})')
         parts.append('**The elastic baseline** ($\\phi$ = 0.20 at rest). $\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$ '
@@ -132,7 +141,7 @@ class Tails:
                      'on the mode-coupling tail $\\psi_{MC} = (2/(3n))[4\\pi(D + \\nu)t]^{-3/2}$ ($D$ measured, $\\nu$ '
                      'Enskog\'s). Pass: $|\\alpha - 3/2| \\le 0.10$ and the amplitude within 20 %.')
         for name in self.figures('tails_elastic'):
-            parts.append(f'![$\\psi$ of elastic spheres at rest, $\\phi$ = 0.20, for every $N$, with the mode-coupling '
+            parts.append(f'![Elastic baseline. $\\psi$ of elastic spheres at rest, $\\phi$ = {self.figure_phi(name)}, for every $N$, with the mode-coupling '
                          f'tail (dashed) and the fit windows (ticks). What to see: a $t^{{-3/2}}$ stretch at the '
                          f'mode-coupling amplitude, ended by the box.]({self.figure(name)})')
         parts.append(self.elastic_table())
