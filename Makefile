@@ -252,7 +252,8 @@ STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/t
 TAILS_TABLES := $(if $(filter tails tails-elastic,$(foreach f,$(PRESET_FIGURES),$(PRESET_FIGURE_PRESET_TABLES_$(f)))),\
                   $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv)
 $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv &: $(ANALYSED:%=$(P)/tables/vacf-%.tsv) \
-    $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv) $(P)/tables/summary.tsv study/tails.py study/hard_spheres.py study/tables.py
+    $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv) $(P)/tables/summary.tsv $(P)/preset.mk $(P)/sets.tsv \
+    study/tails.py study/hard_spheres.py study/tables.py
 	$(PYTHON) study/tails.py $(P)
 
 # Every table the figures and the report read; the hash manifest lists exactly these.
@@ -286,18 +287,23 @@ $(foreach figure,$(PRESET_FIGURES) $(DERIVED_FIGURES),$(eval $(call figure_rule,
 # The report's numbers come from the tables: report.py fills study/report.md's placeholders.
 # The PDF is reproducible: a fixed date, no creation time, no trailer id.
 # SHOWN names presets whose results the report shows (`make all` sets it to the preset's `shows`);
-# the report then depends on their results (each preset's results.stamp). The tails section shows
-# the largest tails preset built (tails-cluster, else tails), if any. A section whose preset is not
-# there says "Not built".
+# the report then depends on their results (each preset's results.stamp). Of the presets in
+# `shows_first_built` (the paper's: tails-cluster, tails) the first whose results exist is shown
+# too. A section whose preset is not there says "Not built". shown.list holds the directories
+# shown, rewritten only when they change, so a report made without them is remade with them.
 REPORT_DATE ?= 1767225600
 SHOWN_DIRS := $(SHOWN:%=$(OUT)/%)
-TAILS_BUILT := $(firstword $(foreach t,tails-cluster tails,$(if $(wildcard $(OUT)/$(t)/results.stamp),$(OUT)/$(t))))
+FIRST_BUILT := $(firstword $(foreach t,$(PRESET_SHOWS_FIRST_BUILT),$(if $(wildcard $(OUT)/$(t)/results.stamp),$(OUT)/$(t))))
+$(P)/shown.list: FORCE
+	@mkdir -p $(@D)
+	@printf '%s\n' $(SHOWN_DIRS) $(FIRST_BUILT) > $@.new
+	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
 $(addsuffix /results.stamp,$(SHOWN_DIRS)):
 	@echo "report: $(@D) holds no finished results of preset $(notdir $(@D)): make results PRESET=$(notdir $(@D)) first (make all does)"; exit 1
 $(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/tails_report.py study/hard_spheres.py \
     study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv \
-    $(addsuffix /results.stamp,$(SHOWN_DIRS) $(TAILS_BUILT))
-	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(addprefix --shown ,$(SHOWN_DIRS) $(TAILS_BUILT))
+    $(P)/shown.list $(addsuffix /results.stamp,$(SHOWN_DIRS) $(FIRST_BUILT))
+	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(addprefix --shown ,$(SHOWN_DIRS) $(FIRST_BUILT))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
 	  pandoc report.filled.md --columns=150 --include-in-header=$(abspath study/pdf-header.tex) -o report.partial.pdf
 	mv $(P)/report.partial.pdf $@

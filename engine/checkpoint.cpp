@@ -11,7 +11,8 @@ namespace edmd {
 namespace {
 
 constexpr char magic[8] = {'E', 'D', 'S', 'I', 'M', 'C', 'K', 'P'};
-constexpr std::uint32_t format_version = 3;  // 2: the engine version in the header; 3: cell capacity
+constexpr std::uint32_t format_version = 4;  // 2: the engine version in the header; 3: cell capacity;
+                                              // 4: the collision rule, box and shear rate apart
 
 }  // namespace
 

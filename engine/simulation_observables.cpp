@@ -1,5 +1,5 @@
 // What the Simulation shows of its state at a time t (positions, the fluctuating velocity, the
-// affine-free position, the correlator's samples, energy and momentum, the deepest overlap) and
+// affine-free position, the correlator's samples, energy and momentum) and
 // the sums averaged over a phase. Sums over spheres run in id order, so the internal numbering
 // never changes a result.
 #include "kernels.hpp"

@@ -12,6 +12,7 @@
 #include "output_file.hpp"
 #include "sha256.hpp"
 #include "hard_spheres.hpp"
+#include "nearest_image.hpp"
 
 namespace edmd {
 
@@ -58,9 +59,8 @@ Overlap deepest_overlap(const std::vector<Vec3>& r, double L, double tolerance) 
     const int n = static_cast<int>(r.size());
     Overlap deepest;
     auto pair = [&](int i, int j) {
-        Vec3 d = r[i] - r[j];
-        for (int axis = 0; axis < 3; ++axis) d[axis] -= L * std::round(d[axis] / L);
-        const double r2 = dot(d, d);
+        const common::Separation d = common::nearest_image(r[i].x - r[j].x, r[i].y - r[j].y, r[i].z - r[j].z, {L, 0.0});
+        const double r2 = d.x * d.x + d.y * d.y + d.z * d.z;
         if (r2 >= 1.0) return;
         const double depth = 1.0 - std::sqrt(r2);
         if (depth > tolerance) ++deepest.beyond_tolerance;

@@ -8,6 +8,9 @@ set datafile columnheaders
 awk_find = "!/^#/ && !rows++ { for (i = 1; i <= NF; i++) if ($i == n) k = i; next }"
 col(f, name) = int(system(sprintf("awk -F'\t' -v n='%s' '%s END { print k + 0 }' '%s'", name, awk_find, f)))
 field(f, name) = real(system(sprintf("awk -F'\t' -v n='%s' '%s !/^#/ && k { print $k; exit }' '%s'", name, awk_find, f)))
+# row_value(file, set, name): column `name` of the row whose first column is `set` (tails.tsv).
+row_value(f, set, name) = real(system(sprintf("awk -F'\t' -v n='%s' -v s='%s' '%s !/^#/ && $1 == s { print $k; exit }' '%s'", \
+                                              name, set, awk_find, f)))
 # phi(file): the packing fraction from the table's "# state point:" line, as the legend shows it.
 phi(f) = system(sprintf("awk -F'phi = ' '/^# state point:/ { split($2, a, \",\"); printf \"%%.2f\", a[1]; exit }' '%s'", f))
 # The run name from the file name: tables/vacf-sheared-050.tsv -> sheared-050.

@@ -7,14 +7,12 @@ stem = ARG1
 load 'figures/common.gp'
 tails = ARG2
 n = ARGC - 2
-row_value(set, name) = real(system(sprintf("awk -F'\t' -v n='%s' -v s='%s' '%s !/^#/ && $1 == s { print $k; exit }' '%s'", \
-                                           name, set, awk_find, tails)))
 components = "psi_xx psi_yy psi_zz"
 names = "flow gradient vorticity"
 array c_x[n]; array c_m[3 * n]; array c_e[3 * n]; array label[n]
 do for [k = 1:n] {
   f = ARGV[k + 2]
-  c_x[k] = col(f, 'shear_strain'); label[k] = sprintf('N = %d', row_value(run_of(f), 'N'))
+  c_x[k] = col(f, 'shear_strain'); label[k] = sprintf('N = %d', row_value(tails, run_of(f), 'N'))
   do for [c = 1:3] { c_m[3 * (k - 1) + c] = col(f, word(components, c)); c_e[3 * (k - 1) + c] = col(f, word(components, c) . '_err') }
 }
 title_phi = phi(ARGV[3])

@@ -6,18 +6,16 @@ stem = ARG1
 load 'figures/common.gp'
 tails = ARG2
 n = ARGC - 2
-row_value(set, name) = real(system(sprintf("awk -F'\t' -v n='%s' -v s='%s' '%s !/^#/ && $1 == s { print $k; exit }' '%s'", \
-                                           name, set, awk_find, tails)))
 array c_x[n]; array c_psi[n]; array c_err[n]; array label[n]; array from[n]; array to[n]; array mc[n]
 do for [k = 1:n] {
   f = ARGV[k + 2]
   s = run_of(f)
   c_x[k] = col(f, 't'); c_psi[k] = col(f, 'psi'); c_err[k] = col(f, 'psi_err')
-  label[k] = sprintf('N = %d', row_value(s, 'N'))
-  from[k] = row_value(s, 'window_from'); to[k] = row_value(s, 'window_to')
+  label[k] = sprintf('N = %d', row_value(tails, s, 'N'))
+  from[k] = row_value(tails, s, 'window_from'); to[k] = row_value(tails, s, 'window_to')
   # The mode-coupling amplitude: psi_MC = mc[k] t^-3/2.
-  phi_k = row_value(s, 'phi')
-  mc[k] = 2 / (3 * 6 * phi_k / pi) * (4 * pi * (row_value(s, 'D') + row_value(s, 'nu_enskog'))) ** -1.5
+  phi_k = row_value(tails, s, 'phi')
+  mc[k] = 2 / (3 * 6 * phi_k / pi) * (4 * pi * (row_value(tails, s, 'D') + row_value(tails, s, 'nu_enskog'))) ** -1.5
 }
 title_phi = phi(ARGV[3])
 psi(k) = column(c_psi[k])

@@ -9,20 +9,17 @@ stem = ARG1
 load 'figures/common.gp'
 tails = ARG2
 n = ARGC - 2
-# row_value(set, name): column `name` of the set's row of tails.tsv.
-row_value(set, name) = real(system(sprintf("awk -F'\t' -v n='%s' -v s='%s' '%s !/^#/ && $1 == s { print $k; exit }' '%s'", \
-                                       name, set, awk_find, tails)))
 array c_x[n]; array c_psi[n]; array c_err[n]; array c_e[n]; array c_ee[n]; array label[n]; array t_nu[n]; array l_c[n]
 do for [k = 1:n] {
   f = ARGV[k + 2]
   set_name = run_of(f)
   c_x[k] = col(f, 'shear_strain'); c_psi[k] = col(f, 'psi'); c_err[k] = col(f, 'psi_err')
   c_e[k] = col(f, 'psi_exponent'); c_ee[k] = col(f, 'psi_exponent_err')
-  label[k] = sprintf('N = %d', row_value(set_name, 'N'))
-  t_nu[k] = row_value(set_name, 't_nu'); l_c[k] = row_value(set_name, 'L_over_c')
+  label[k] = sprintf('N = %d', row_value(tails, set_name, 'N'))
+  t_nu[k] = row_value(tails, set_name, 't_nu'); l_c[k] = row_value(tails, set_name, 'L_over_c')
 }
 largest = run_of(ARGV[n + 2])
-psi_1 = row_value(largest, 'psi_1')
+psi_1 = row_value(tails, largest, 'psi_1')
 title_phi = phi(ARGV[3])
 x(k) = column(c_x[k])
 band(k, sign) = column(c_psi[k]) + sign * column(c_err[k])

@@ -8,6 +8,10 @@ from pathlib import Path
 from stability import VERDICTS
 from tables import Table, ladder_groups, markdown_table, number, phi_text, with_error
 
+# The report's table shows study/stability.py's verdicts in this order: the runs that went on first.
+VERDICT_DISPLAY = ('steady', 'clustered', 'banded', 'ordered', 'collapse', 'overlap', 'failed')
+assert sorted(VERDICT_DISPLAY) == sorted(VERDICTS), 'VERDICT_DISPLAY must order stability.py\'s verdicts'
+
 
 def cost_error_rows(methods_dir):
     """cost_error.tsv as dicts (value columns as floats)."""
@@ -114,8 +118,8 @@ class Methods:
             counts[key] = counts.get(key, 0) + 1
         rows = []
         for tc in ('no TC', 'TC'):
-            rows.append([tc] + [str(counts.get((tc, v), 0)) for v in VERDICTS])
-        table = markdown_table(['model'] + list(VERDICTS), rows)
+            rows.append([tc] + [str(counts.get((tc, v), 0)) for v in VERDICT_DISPLAY])
+        table = markdown_table(['model'] + list(VERDICT_DISPLAY), rows)
         worst = max((row['max_overlap'] for row in self.stability if math.isfinite(row['max_overlap'])), default=float('nan'))
         paper = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
         paper_ok = all(row['verdict'] == 'steady' for row in paper)

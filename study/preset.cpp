@@ -1,11 +1,12 @@
 // edpreset's expansion: a study preset (study/presets/<name>.toml) becomes one edsim config per run
-// and a make fragment that tells the Makefile which runs exist and which runs each figure reads.
+// and a make fragment that tells the Makefile which runs exist and what each figure draws.
 //
 // A preset is TOML: `[defaults]` holds config sections shared by every run, `[runs.<name>]` the
-// settings in which a run differs, `[figures]` the runs each figure reads, `[fits]` the windows of
-// the fits of psi's tail (a run with `replicas = K` stands for K seeds pooled under its name,
-// see SetOptions), `[sweeps]` grids of runs, `report = false` for a preset whose results
-// another preset's report shows, and `base` optionally names a preset (relative to this one) that
+// settings in which a run differs, `[figures.<name>]` each figure's script, sets and tables,
+// `[fits]` the windows of the fits of psi's tail (a run with `replicas = K` stands for K seeds
+// pooled under its name, see SetOptions), `[sweeps]` grids of runs, `report = false` for a preset
+// whose results another preset's report shows, `shows` and `shows_first_built` the presets whose
+// results this one's report shows, and `base` optionally names a preset (relative to this one) that
 // this one is laid over, key by key. A run's config is the defaults with the run's settings laid
 // over them. Everything is checked before anything is written; every string that reaches the
 // make fragment is held to a safe alphabet (make_fragment.hpp).
@@ -268,7 +269,9 @@ toml::table parse(const fs::path& path) {
 
 // The top-level keys of a preset file, each of the TOML type it must have.
 void check_preset_keys(const toml::table& doc, const std::string& file) {
-    check_keys(doc, {"base", "description", "report", "shows", "defaults", "runs", "sweeps", "figures", "fits"}, file);
+    check_keys(doc, {"base", "description", "report", "shows", "shows_first_built", "defaults", "runs", "sweeps", "figures",
+                     "fits"},
+               file);
     if (doc.contains("base") && !doc["base"].is_string()) throw PresetError(file + ": base must be a file name");
     if (doc.contains("description") && !doc["description"].is_string())
         throw PresetError(file + ": description must be a string");
@@ -361,25 +364,28 @@ SweepLists list_sweeps(const toml::table* sweeps, std::vector<ListedRun>& listed
     return lists;
 }
 
-// The figures' lines of the make fragment; returns the figure names.
-// A list of safe names at `where` (a figure's sets or tables), at least one unless `may_be_empty`.
+// A list of safe names at `where` (a figure's sets or tables, the presets a report shows); none
+// when the key is absent.
 std::vector<std::string> name_list(const toml::node* node, const std::string& preset, const std::string& where,
-                                   const std::string& what, bool may_be_empty) {
-    const toml::array* list = node ? node->as_array() : nullptr;
-    if ((!list && !(may_be_empty && !node)) || (list && list->empty() && !may_be_empty))
-        throw PresetError(preset + ": " + where + " must be a" + (may_be_empty ? "" : " non-empty") + " list of " + what +
-                          "s");
+                                   const std::string& what) {
+    if (!node) return {};
+    const toml::array* list = node->as_array();
+    if (!list) throw PresetError(preset + ": " + where + " must be a list of " + what + "s");
     std::vector<std::string> names;
-    if (list)
-        for (const auto& item : *list) {
-            const auto name = item.value<std::string>();
-            if (!name) throw PresetError(preset + ": " + where + " must be a list of " + what + "s (strings)");
-            require_safe_name(preset, where, what, *name);
-            names.push_back(*name);
-        }
+    for (const auto& item : *list) {
+        const auto name = item.value<std::string>();
+        if (!name) throw PresetError(preset + ": " + where + " must be a list of " + what + "s (strings)");
+        require_safe_name(preset, where, what, *name);
+        names.push_back(*name);
+    }
     return names;
 }
 
+// The tables the Makefile makes for every set (tables/<kind>-<set>.tsv; fit-exp and fit-power for
+// sheared sets, fit-tail for the others).
+const std::vector<std::string> per_set_tables = {"vacf", "msd", "q6", "fit-exp", "fit-power", "fit-tail"};
+
+// The figures' lines of the make fragment; returns the figure names.
 // [figures.<name>]: the gnuplot script (figures/<script>.gp, the figure's name unless given), the
 // sets it draws, and the tables it is handed, in this order: each of `preset_tables` once
 // (tables/<t>.tsv), then each kind of `tables` for every set (tables/<kind>-<set>.tsv, all sets of
@@ -399,14 +405,17 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
             if (field != "script" && field != "sets" && field != "tables" && field != "preset_tables")
                 throw PresetError(preset + ": " + where + "." + printable(std::string(field.str())) +
                                   " is not a figure setting (allowed: script, sets, tables, preset_tables)");
-        const std::vector<std::string> sets = name_list(entry->get("sets"), preset, where + ".sets", "set name", true);
+        const std::vector<std::string> sets = name_list(entry->get("sets"), preset, where + ".sets", "set name");
         for (const std::string& set : sets)
             if (std::find(run_names.begin(), run_names.end(), set) == run_names.end())
                 throw PresetError(preset + ": " + where + ".sets names a set that [runs] and [sweeps] do not define ('" +
                                   set + "')");
-        const std::vector<std::string> kinds = name_list(entry->get("tables"), preset, where + ".tables", "table kind", true);
-        const std::vector<std::string> whole =
-            name_list(entry->get("preset_tables"), preset, where + ".preset_tables", "table name", true);
+        const std::vector<std::string> kinds = name_list(entry->get("tables"), preset, where + ".tables", "table kind");
+        for (const std::string& kind : kinds)
+            if (std::find(per_set_tables.begin(), per_set_tables.end(), kind) == per_set_tables.end())
+                throw PresetError(preset + ": " + where + ".tables names '" + kind +
+                                  "', which is no table of a set (vacf, msd, q6, fit-exp, fit-power, fit-tail)");
+        const std::vector<std::string> whole = name_list(entry->get("preset_tables"), preset, where + ".preset_tables", "table name");
         if (kinds.empty() && whole.empty())
             throw PresetError(preset + ": " + where + " names no table (tables = [\"vacf\", ...] per set, or preset_tables)");
         if (!kinds.empty() && sets.empty())
@@ -520,7 +529,10 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     mk.assign("PRESET_LADDER_RUNS", sweeps.ladder_runs);
     mk.assign("PRESET_REPORT", doc["report"].value_or(true) ? "yes" : "");
     // The presets whose results this one's report shows: `make all` builds them alongside.
-    mk.assign("PRESET_SHOWS", name_list(doc.get("shows"), preset, "shows", "preset name", true));
+    mk.assign("PRESET_SHOWS", name_list(doc.get("shows"), preset, "shows", "preset name"));
+    // Presets shown if built, the first that is (tails-cluster before tails: the largest N).
+    mk.assign("PRESET_SHOWS_FIRST_BUILT",
+              name_list(doc.get("shows_first_built"), preset, "shows_first_built", "preset name"));
     for (const auto& [sweep, sweep_members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, sweep_members);
     mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), set_names, preset));
     add_fits(mk, doc["fits"].as_table(), set_names, preset);

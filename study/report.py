@@ -424,9 +424,7 @@ class Study:
         sheared ladder (phi = 0.5, e = 0.9) must not depend on N at the two largest N."""
         text = 'sheared: no $\\dot\\gamma^{3/2}$ term in the stress'
         if self.tails:
-            return self.tails.stress_claim(text, '$P_{xy}/\\dot\\gamma^2$ of the tails preset at $\\phi$ = 0.50: the two '
-                                           'largest $N$ agree within 2 errors (the spread of 5 seeds); an $N$-dependent '
-                                           'excess would be the correction')
+            return self.tails.stress_claim(text)
         rule = ('$P_{xy}/\\dot\\gamma^2$ of the sheared cost-error ladder, longest run at each $N$: the two largest '
                 '$N$ agree within 2 errors (batch means of the thermo series); an $N$-dependent excess would be the '
                 'correction')
@@ -463,7 +461,7 @@ def fill(template, study):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
     tables['section:tails'] = study.tails.section if study.tails else (
         lambda: '*Not built: this report was made without the `tails` preset (`make all PRESET=tails`, about an hour '
-                'hours on two cores; then `make all` again shows it here).*')
+                'on two cores; then `make all` again shows it here).*')
 
     def replace(match):
         key = match.group(1).strip()

@@ -38,7 +38,7 @@ from tables import Table, make_list, pooled_record, set_members
 
 
 def student_t975(dof):
-    """The 97.5 % quantile of Student's t (Abramowitz & Stegun 26.7.5; within 1e-3 for dof >= 5)."""
+    """The 97.5 % quantile of Student's t (Abramowitz & Stegun 26.7.5; within 3e-3 for dof >= 5, 1e-3 from 8)."""
     z = 1.959963984540054
     return (z + (z ** 3 + z) / (4 * dof) + (5 * z ** 5 + 16 * z ** 3 + 3 * z) / (96 * dof ** 2)
             + (3 * z ** 7 + 19 * z ** 5 + 17 * z ** 3 - 15 * z) / (384 * dof ** 3))
@@ -48,15 +48,20 @@ class Replicates:
     """psi and its delete-one-block replicates of a vacf table, by lag."""
 
     def __init__(self, table, x):
+        self.path = table.path
         self.x = table.column(x)
         self.err = table.column('psi_err')
         names = [n for n in table.names if n.startswith('psi_jk')]
+        if len(names) < 2:
+            raise SystemExit(f'{table.path}: fewer than two jackknife replicates (psi_jk1, psi_jk2, ...): no errors')
         self.columns = [table.column('psi')] + [table.column(n) for n in names]  # 0: all blocks
 
     def at(self, x):
         """psi at x between the two lags around it, for every replicate: ln psi linear in ln x (exact
         for a power law) where both values are positive, else psi linear in ln x."""
-        k = next(i for i in range(1, len(self.x)) if self.x[i] >= x and self.x[i - 1] > 0)
+        k = next((i for i in range(1, len(self.x)) if self.x[i] >= x and self.x[i - 1] > 0), None)
+        if k is None:
+            raise SystemExit(f'{self.path}: its lags end before {x}, where the tails test reads psi')
         w = math.log(x / self.x[k - 1]) / math.log(self.x[k] / self.x[k - 1])
 
         def between(a, b):
@@ -101,6 +106,8 @@ def sheared_rows(directory, summary, sheared):
         nu = eta / (6 * phi / math.pi)
         psi = Replicates(Table(directory / 'tables' / f'vacf-{s}.tsv'), 'shear_strain')
         at1, at3 = psi.at(1.0), psi.at(3.0)
+        if any(a == 0 for a in at1):
+            raise SystemExit(f'tables/vacf-{s}.tsv: psi(1) is 0 in a replicate, so R is not defined')
         ratio = [b / (a * 3 ** -1.5) for a, b in zip(at1, at3)]
         alpha = [1.5 - math.log(r) / math.log(3) if r > 0 else float('nan') for r in ratio]
         r, r_err = jackknife(ratio)
@@ -118,6 +125,13 @@ def sheared_rows(directory, summary, sheared):
             'ratio': r, 'ratio_err': r_err, 'ratio_lo': lo, 'ratio_hi': hi,
             'alpha_1_3': a, 'alpha_1_3_err': a_err})
     return rows
+
+
+# The issue's rules: R at least BELOW_SIGMAS errors below 1 at the largest N, and the two largest N
+# within AGREE_SIGMAS combined errors; the elastic baseline within ALPHA_TOLERANCE of 3/2 and
+# AMPLITUDE_TOLERANCE of the mode-coupling amplitude. The table notes and the report quote these.
+BELOW_SIGMAS, AGREE_SIGMAS = 3, 2
+ALPHA_TOLERANCE, AMPLITUDE_TOLERANCE = 0.10, 0.20
 
 
 def sigmas(difference, error):
@@ -138,7 +152,7 @@ def verdicts(rows):
             apart = sigmas(abs(largest['ratio'] - other['ratio']), math.hypot(largest['ratio_err'], other['ratio_err']))
         else:
             other, apart = None, float('nan')
-        decided = below >= 3 and apart <= 2
+        decided = below >= BELOW_SIGMAS and apart <= AGREE_SIGMAS
         out.append({'phi': phi, 'N': largest['N'], 'ratio': largest['ratio'], 'ratio_err': largest['ratio_err'],
                     'sigmas_below_1': below, 'N_next': other['N'] if other else float('nan'),
                     'ratio_next': other['ratio'] if other else float('nan'),
@@ -168,6 +182,8 @@ def elastic_rows(directory, summary, elastic):
         weights = [1 / psi.err[k] ** 2 for k in inside]
         shape = [mode_coupling(psi.x[k]) for k in inside]
         norm = sum(w * m * m for w, m in zip(weights, shape))
+        if not inside or norm == 0:
+            raise SystemExit(f'tables/vacf-{s}.tsv: no lag with an error inside the fit window {fit["t_min"]} .. {fit["t_max"]}')
         factor = [sum(w * m * c[k] for w, m, k in zip(weights, shape, inside)) / norm for c in psi.columns]
         k_value, k_err = jackknife(factor)
         rule_to = min(sound_crossing_time(phi, n, temperature), transverse_mode_time(phi, n, nu, d))
@@ -179,13 +195,11 @@ def elastic_rows(directory, summary, elastic):
             'rule_from': 15 * run['mean_free_time'], 'rule_to': rule_to,
             'alpha': fit['alpha'], 'alpha_err': fit['alpha_err'], 'alpha_lo': fit['alpha_lo'], 'alpha_hi': fit['alpha_hi'],
             'alpha_syst': fit['alpha_syst'], 'amplitude_ratio': k_value, 'amplitude_ratio_err': k_err,
-            'passes': int(abs(fit['alpha'] - 1.5) <= 0.10 and abs(k_value - 1) <= 0.20)})
+            'passes': int(abs(fit['alpha'] - 1.5) <= ALPHA_TOLERANCE and abs(k_value - 1) <= AMPLITUDE_TOLERANCE)})
     return rows
 
 
 def write(path, notes, rows):
-    if not rows:
-        rows = []
     names = list(rows[0]) if rows else ['set']
     lines = [f'# {n}' for n in notes] + ['\t'.join(names)]
     for r in rows:
@@ -203,24 +217,27 @@ def main():
     sheared = [s for s in make_list(directory, 'PRESET_SHEARED') if s in summary]
     elastic = [s for s in summary if s not in sheared]
     rows = sheared_rows(directory, summary, sheared)
+    verdict_rows = verdicts(rows)
+    baseline = elastic_rows(directory, summary, elastic)  # every row made before any table is written
     tables = directory / 'tables'
     source = 'written by study/tails.py from the vacf and summary tables'
     write(tables / 'tails.tsv', [
         f'psi under shear against N, one row per sheared set; {source}',
-        'ratio = psi(strain 3) / (psi(strain 1) 3^-1.5), psi a power law between lags (linear in ln(strain) where not positive); _err delete-one-block '
-        'jackknife, _lo .. _hi 95 % (Student t); alpha_1_3 = 1.5 - ln(ratio) / ln 3',
+        'ratio = psi(strain 3) / (psi(strain 1) 3^-1.5), psi a power law between lags (linear in ln(strain) where not positive);'
+        ' _err delete-one-block jackknife, _lo .. _hi 95 % (Student t); alpha_1_3 = 1.5 - ln(ratio) / ln 3',
         'L_over_c and t_nu = L^2 / (4 pi^2 (nu + D)) in strain, nu = -Pxy / (shear_rate rho); Pxy_over_shear2_err the '
         'standard error over the seeds'], rows)
     write(tables / 'tails-verdict.tsv', [
         f'the verdict per packing fraction; {source}',
-        'faster than t^-3/2 in the large-N limit: at the largest N the ratio is >= 3 sigma below 1 and the two largest N '
-        'agree within 2 sigma; otherwise not decided'], verdicts(rows))
+        f'faster than t^-3/2 in the large-N limit: at the largest N the ratio is >= {BELOW_SIGMAS} sigma below 1 and the '
+        f'two largest N agree within {AGREE_SIGMAS} sigma; otherwise not decided'], verdict_rows)
     write(tables / 'tails-elastic.tsv', [
         f'the elastic baseline, one row per set; {source} and the fit-tail tables',
         'alpha from edstat fit on the preset window (window_from .. window_to); rule_from .. rule_to = [15 mean free '
         'times, min(L/c, t_nu)] from the measured mean free time and D, nu_enskog Enskog',
         'amplitude_ratio: least-squares k in psi = k (2/(3n)) [4 pi (D + nu) t]^-1.5 over the window, weights 1/psi_err^2, '
-        'jackknife error; passes: |alpha - 1.5| <= 0.10 and |k - 1| <= 0.20'], elastic_rows(directory, summary, elastic))
+        f'jackknife error; passes: |alpha - 1.5| <= {ALPHA_TOLERANCE:.2f} and |k - 1| <= {AMPLITUDE_TOLERANCE:.2f}'],
+        baseline)
 
 
 if __name__ == '__main__':

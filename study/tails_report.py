@@ -6,7 +6,7 @@ import tomllib
 from pathlib import Path
 
 from tables import Table, make_list, markdown_table, number, set_members, with_error
-from tails import sigmas
+from tails import AGREE_SIGMAS, ALPHA_TOLERANCE, AMPLITUDE_TOLERANCE, BELOW_SIGMAS, sigmas
 
 
 class Tails:
@@ -40,7 +40,8 @@ class Tails:
         return ', '.join(phis)
 
     def figures(self, prefix):
-        return sorted(p.stem for p in (self.dir / 'figures').glob(prefix + '*.pdf'))
+        """The preset's figures whose names begin with `prefix` (its [figures], not what lies on disk)."""
+        return sorted(f for f in make_list(self.dir, 'PRESET_FIGURES') if f.startswith(prefix))
 
     def length(self, s):
         c = self.configs[s]
@@ -118,9 +119,9 @@ class Tails:
             'The test: $R = \\psi(\\dot\\gamma t = 3) / [\\psi(1)\\,3^{-3/2}]$, $\\psi$ at strain 3 over its '
             '$t^{-3/2}$ continuation from strain 1 ($R < 1$: faster than $t^{-3/2}$; '
             '$\\alpha_{1,3} = 3/2 - \\ln R / \\ln 3$, the mean exponent in between). The verdict rule: '
-            '"faster than $t^{-3/2}$ in the large-$N$ limit" if, at the largest $N$, $R$ lies at least 3 errors '
-            'below 1 and the two largest $N$ agree within 2 combined errors; "not decided: the box still matters" '
-            'otherwise.',
+            f'"faster than $t^{{-3/2}}$ in the large-$N$ limit" if, at the largest $N$, $R$ lies at least {BELOW_SIGMAS} '
+            f'errors below 1 and the two largest $N$ agree within {AGREE_SIGMAS} combined errors; "not decided: the box '
+            'still matters" otherwise.',
         ]
         for name in psi_figures:
             parts.append(f'![Tails at $\\phi$ = {self.figure_phi(name)}. $\\psi$ against the strain for every $N$ (bands: one error), the $t^{{-3/2}}$ continuation '
@@ -139,7 +140,8 @@ class Tails:
                      'on the preset\'s window, beside the rule\'s window [15 mean free times, min($L/c$, $t_\\nu$)] '
                      'recomputed from the measured mean free time and $D$; the amplitude as the least-squares factor '
                      'on the mode-coupling tail $\\psi_{MC} = (2/(3n))[4\\pi(D + \\nu)t]^{-3/2}$ ($D$ measured, $\\nu$ '
-                     'Enskog\'s). Pass: $|\\alpha - 3/2| \\le 0.10$ and the amplitude within 20 %.')
+                     f'Enskog\'s). Pass: $|\\alpha - 3/2| \\le {ALPHA_TOLERANCE:.2f}$ and the amplitude within '
+                     f'{AMPLITUDE_TOLERANCE * 100:.0f} %.')
         for name in self.figures('tails_elastic'):
             parts.append(f'![Elastic baseline. $\\psi$ of elastic spheres at rest, $\\phi$ = {self.figure_phi(name)}, for every $N$, with the mode-coupling '
                          f'tail (dashed) and the fit windows (ticks). What to see: a $t^{{-3/2}}$ stretch at the '
@@ -165,12 +167,17 @@ class Tails:
         return ['sheared: $\\psi$ decays faster than $t^{-3/2}$ as $N$ grows', shown, verdict,
                 f'the tails rule (section "Does the fast decay survive large $N$?", preset `{self.dir.name}`)']
 
-    def stress_claim(self, text, rule):
-        """P_xy / shear_rate^2 at phi = 0.50: the two largest N agree within 2 errors."""
+    def stress_claim(self, text):
+        """P_xy / shear_rate^2 at phi = 0.50 (else the first sheared phi): the two largest N agree within 2 errors."""
+        if not self.sheared:
+            return [text, 'no sheared set in the tails preset', 'untestable here', 'the tails preset']
         rows = self.by_phi(0.5) or self.by_phi(self.sheared[0]['phi'])
+        seeds = ' or '.join(sorted({str(int(r['replicas'])) for r in rows}))
+        rule = (f"$P_{{xy}}/\\dot\\gamma^2$ of the tails preset at $\\phi$ = {rows[0]['phi']:.2f}: the two largest $N$ "
+                f"agree within 2 errors (the spread of {seeds} seeds); an $N$-dependent excess would be the correction")
         shown = '; '.join(f"$N$ = {int(r['N'])}: {with_error(r['Pxy_over_shear2'], r['Pxy_over_shear2_err'])}" for r in rows)
-        if len(rows) < 2:
-            return [text, shown, 'untestable here: fewer than two sizes', rule]
+        if len(rows) < 2 or not all(math.isfinite(r['Pxy_over_shear2_err']) for r in rows[-2:]):
+            return [text, shown, 'untestable here: fewer than two sizes with errors', rule]
         a, b = rows[-2], rows[-1]
         same = abs(a['Pxy_over_shear2'] - b['Pxy_over_shear2']) < 2 * math.hypot(a['Pxy_over_shear2_err'], b['Pxy_over_shear2_err'])
         return [text, shown, 'supported' if same else f"differs: $N$ = {int(b['N'])} against {int(a['N'])}", rule]

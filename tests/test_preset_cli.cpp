@@ -397,6 +397,8 @@ TEST_F(Preset, WrongTypesAndUnknownKeysAreRefused) {
         {runs + "[figures]\nfig3a = [\"a\"]\n" + fits, {"figures.fig3a", "must be a table"}},
         {runs + "[figures.fig3a]\nsets = [3]\ntables = [\"vacf\"]\n" + fits, {"figures.fig3a.sets"}},
         {runs + "[figures.fig3a]\nsets = [\"a\"]\n" + fits, {"figures.fig3a", "names no table"}},
+        {runs + "[figures.fig3a]\nsets = [\"a\"]\ntables = [\"vacfs\"]\n" + fits, {"figures.fig3a.tables", "no table of a set"}},
+        {"shows = \"methods\"\n" + runs + fits, {"shows", "list of preset names"}},
         {runs + "[figures.fig3a]\ntables = [\"vacf\"]\n" + fits, {"figures.fig3a.tables are per set"}},
         {runs + "[figures.fig3a]\nsets = [\"a\"]\ntables = [\"vacf\"]\ncolour = 1\n" + fits, {"figures.fig3a.colour"}},
         {runs + "[figures.fig3a]\nsets = [\"a\"]\ntables = [\"vacf\"]\nscript = \"../x\"\n" + fits, {"figures.fig3a.script"}},
