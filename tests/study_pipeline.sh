@@ -33,7 +33,7 @@ incremental)
   cp "$src/study/presets/ci.toml" "$src/study/presets/paper.toml" "$work/presets/"
   preset="$work/presets/ci.toml"
   study "$work/out" -j2 PRESET_FILE="$preset" study > "$work/first.log" 2>&1 || { cat "$work/first.log"; fail "first build"; }
-  grep -q 'Not built' "$work/out/ci/report.filled.md" || fail "a report without the methods preset must say so"
+  grep -q 'Not built: this report was made without the .methods. preset' "$work/out/ci/report.filled.md" || fail "a report without the methods preset must say so"
   # The pages as a reader sees them: A4, each figure on the page of its heading, captions named as
   # the headings, the engine version and the paper's citation.
   /usr/bin/python3 "$src/tests/check_report_pages.py" "$work/out/ci/report.pdf" || fail "the report's pages (above)"
@@ -125,7 +125,8 @@ TOML
   done
   study "$work/out" -j2 SHOWN=methods study > "$work/report.log" 2>&1 || { cat "$work/report.log"; fail "the ci report with methods"; }
   filled="$work/out/ci/report.filled.md"
-  grep -q 'Not built' "$filled" && fail "the report says the methods sections were not built"
+  grep -q 'Not built: this report was made without the .methods. preset' "$filled" && fail "the report says the methods sections were not built"
+  grep -q 'Not built: this report was made without the .tails. preset' "$filled" || fail "the report does not say the tails section was not built"
   grep -q 'figures/stability.pdf' "$filled" || fail "the report does not show the stability map"
   grep -q 'figures/cost_error.pdf' "$filled" || fail "the report does not show the cost-error chart"
   ;;
