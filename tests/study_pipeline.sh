@@ -178,6 +178,13 @@ n = { key = \"system.particles\", values = [108, 256] }
 [[sweeps.s.vary]]
 n = { key = \"system.particles\", values = [108] }
 $good_fits"
+  # make all builds the presets a report shows beside its own: the paper preset's plan (make -n,
+  # nothing run) must hold the methods preset's runs. (A rule read before the preset's fragment
+  # once saw no `shows` and built paper alone.)
+  make -C "$src" --no-print-directory -n SKIP_BUILD=1 BUILD="$build" OUT="$work/plan" PRESET=paper results-with-shown \
+    > "$work/plan.log" 2>&1 || { tail -20 "$work/plan.log"; fail "make -n results-with-shown"; }
+  grep -q "edsim run $work/plan/methods/configs/" "$work/plan.log" || fail "make all would not build the methods preset the paper shows"
+  grep -q "edsim run $work/plan/paper/configs/" "$work/plan.log" || fail "make all would not build the paper preset itself"
   ;;
 checkpoint-config)
   mkdir -p "$work/presets"
