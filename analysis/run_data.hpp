@@ -4,18 +4,13 @@
 
 #include <cmath>
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "input_error.hpp"
 #include "state_point.hpp"
 
 namespace analysis {
-
-// Bad input (a missing file, a file that is not a run file, a missing dataset): the message names it.
-struct InputError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 
 // Correlator sums of one run: [block][lag][component] and origin counts [block][lag].

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <optional>
 
-#include "run_data.hpp"
+#include "input_error.hpp"
 #include "table.hpp"
 
 namespace analysis {

@@ -1,6 +1,5 @@
 #include "config.hpp"
 #include "hard_spheres.hpp"
-#include "start_file.hpp"
 #include "tuning.hpp"
 
 // GCC 12 warns wrongly about std::string concatenation here (GCC bug 105651, fixed in GCC 13).
@@ -12,11 +11,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <numbers>
-#include <sstream>
 #include <variant>
 
 namespace edmd {
@@ -380,7 +376,13 @@ std::string quoted_line(const std::string& text, std::size_t number) {
 
 }  // namespace
 
-RunConfig parse_config(const std::string& toml_text, const std::string& source, const std::string& folder) {
+bool StatedConfig::states(const std::string& name) const {
+    for (const std::string& key : stated)
+        if (key == name) return true;
+    return false;
+}
+
+StatedConfig read_config_keys(const std::string& toml_text, const std::string& source) {
     toml::table root;
     try {
         root = toml::parse(toml_text, source);
@@ -390,7 +392,8 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source, 
                          std::to_string(where.column) + " (" + quoted_line(toml_text, where.line) +
                          "): " + std::string(error.description()));
     }
-    RunConfig config;
+    StatedConfig out;
+    RunConfig& config = out.config;
     std::vector<const KeySpec*> stated;
     for (const auto& [section_key, section_node] : root) {
         const std::string section(section_key.str());
@@ -414,37 +417,13 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source, 
             stated.push_back(found);
         }
     }
-    auto was_stated = [&](const char* name) {
-        return std::any_of(stated.begin(), stated.end(), [&](const KeySpec* s) { return std::string(s->name) == name; });
-    };
-    if (config.start == "file") {
-        // N, φ and T0 come from the file; the config may state them only in agreement with it.
-        resolve_file_start(config, {was_stated("particles"), was_stated("packing_fraction"), was_stated("temperature")},
-                           source, folder);
-    } else {
+    for (const KeySpec* spec : stated) out.stated.push_back(spec->name);
+    if (config.start != "file")
         for (const KeySpec* spec : stated)
             if (spec->file_start_only)
                 fail(source, key_name(*spec) + " is read only with [system] start = \"file\" (start is \"" +
                                  config.start + "\")");
-    }
-    validate(config, source);
-    return config;
-}
-
-RunConfig load_config(const std::string& path) {
-    if (path.empty()) throw ConfigError("the config path is empty");
-    if (!std::filesystem::is_regular_file(path))
-        throw ConfigError(path + ": the config is not a regular file (missing, a directory or a device)");
-    // A config is a few hundred bytes; a huge file is not one (and must not be read whole).
-    constexpr std::uintmax_t largest_config = 1 << 20;
-    std::error_code error;
-    if (std::filesystem::file_size(path, error) > largest_config)
-        throw ConfigError(path + ": the config is larger than 1 MiB, which no config is");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ConfigError(path + ": cannot open the config file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_config(text.str(), path, std::filesystem::path(path).parent_path().string());
+    return out;
 }
 
 std::string config_text(const RunConfig& config) {

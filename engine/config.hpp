@@ -67,11 +67,15 @@ struct KeyDoc {
     bool file_start_only = false;  // stated, and written in config_text, only with start = "file"
 };
 
-// Parse and validate a config from TOML text; `source` names it in error messages. A relative
-// start_file is found from `folder` ("" = the current directory); load_config passes the config's
-// folder. With start = "file" the file is read and checked here, so `edsim check` refuses it too.
-RunConfig parse_config(const std::string& toml_text, const std::string& source, const std::string& folder = "");
-RunConfig load_config(const std::string& path);
+// The keys a config's TOML text states, each read and checked against its own range, and the names
+// of those stated: no file start resolved and no cross-key rule checked yet (parse_config, in
+// config_file.hpp, does both). Keys of a file start are refused unless start = "file".
+struct StatedConfig {
+    RunConfig config;
+    std::vector<std::string> stated;  // the names of the keys the text states
+    bool states(const std::string& name) const;
+};
+StatedConfig read_config_keys(const std::string& toml_text, const std::string& source);
 
 // The canonical text of a config: every key, in table order, with the value in force; the keys of
 // the file start only with start = "file" (the text of other configs is as it was before them).

@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "config.hpp"
+#include "config_file.hpp"
 #include "output_file.hpp"
 #include "progress.hpp"
 #include "run.hpp"

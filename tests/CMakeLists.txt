@@ -39,6 +39,10 @@ add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURREN
          ${CMAKE_SOURCE_DIR}/analysis/export_gsd.py)
 set_tests_properties(h5md_reader_opens_run_file PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
 
+# The arrows between modules and rooms (docs/architecture.md), from the #include lines.
+add_test(NAME include_graph COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_include_graph.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(include_graph PROPERTIES LABELS unit)
+
 # The tails analysis (study/tails.py) on synthetic tables with known answers.
 add_test(NAME tails_analysis COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tails.py ${CMAKE_SOURCE_DIR}/study)
 set_tests_properties(tails_analysis PROPERTIES LABELS unit)

@@ -1,7 +1,7 @@
 // The config contract: every key named in its error, ranges enforced, canonical text round-trips.
 #include <gtest/gtest.h>
 
-#include "config.hpp"
+#include "config_file.hpp"
 
 using edmd::ConfigError;
 using edmd::parse_config;

@@ -18,7 +18,7 @@
 #include <sstream>
 #include <thread>
 
-#include "config.hpp"
+#include "config_file.hpp"
 #include "h5file.hpp"
 #include "initial_state.hpp"
 #include "sha256.hpp"
