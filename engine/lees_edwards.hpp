@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "nearest_image.hpp"
+#include "vec3.hpp"
 
 namespace edmd {
 
@@ -31,6 +32,17 @@ struct LeesEdwards {
     double offset(double t) const {
         if (!sheared()) return 0.0;
         return column_shift() * cell_width + image_speed() * (t - epoch_time);
+    }
+    // The re-entry of a sphere that leaves through the top (side = +1) or the bottom (side = -1) face
+    // at time t: it comes back through the opposite face as the image it was, y -= side L,
+    // x -= side Δ(t), v_x -= side γ̇L, so its velocity relative to the local flow (Δu) is unchanged.
+    // x is left for the caller to wrap into the box. Returns the offset Δ(t) it used.
+    double reenter(Vec3& position, Vec3& velocity, int side, double t) const {
+        const double shift = offset(t);
+        position.y -= side * box_length;
+        position.x -= side * shift;
+        velocity.x -= side * image_speed();
+        return shift;
     }
     // The box at time t for common::nearest_image, the one nearest-image rule of the project.
     common::PeriodicBox image_box(double t) const { return {box_length, offset(t)}; }

@@ -409,12 +409,8 @@ void Simulation::cross(int i, int face) {
     const int step = face % 2 == 1 ? 1 : -1;
     index[axis] += step;
     if (axis == 1 && boundary_.sheared() && (index[1] == n || index[1] == -1)) {
-        // Lees–Edwards re-entry: y -= ±L, x -= ±Δ(t), v_x -= ±γ̇L (Δu is unchanged).
         const int side = step;
-        const double offset = boundary_.offset(now_);
-        p.position.y -= side * L;
-        p.position.x -= side * offset;
-        p.velocity.x -= side * boundary_.image_speed();
+        const double offset = boundary_.reenter(p.position, p.velocity, side, now_);
         images_[i][1] += side;
         // The offset used is γ̇Lt less whole boxes; count those in image x, so that position +
         // image · edges (edges row (γ̇Lt, L, 0)) stays the continuous trajectory.
