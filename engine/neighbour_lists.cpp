@@ -104,10 +104,10 @@ void Simulation::rebuild(int i) {
     const int cell = (index[2] * n + index[1]) * n + index[0];
     if (cell != p.cell) {
         remove_from_cell(i);
-        insert_in_cell(i, cell);
+        insert_in_cell(i, cell, ShellLists::cells_grow);
     }
     link_neighbours(i, false);
-    predict(i);
+    predict_with<ShellLists>(i);
     const std::size_t stride = static_cast<std::size_t>(list_capacity_);
     for (int k = 0; k < list_count_[i]; ++k) {
         const int j = list_[i * stride + k] >> 5;
@@ -126,7 +126,7 @@ void Simulation::offer_new_partner(int j, int i, int code) {
     if (!(t < horizon)) return;
     if (now_ + t <= calendar_.time_of(j)) {
         advance(j);
-        predict(j);
+        predict_with<ShellLists>(j);
     } else if (plan.backup_partner < 0 || now_ + t < plan.backup_time) {
         plan.backup_partner = -1;
         plan.complete = false;

@@ -35,7 +35,7 @@ void Simulation::shift_boundary() {
                     if (found.first_partner >= 0) {
                         if (now_ + found.first <= calendar_.time_of(i)) {  // a tie too: the event may turn stale
                             advance(i);
-                            predict(i);
+                            predict_with<CellScan>(i);
                         } else if (plan.backup_partner < 0 || now_ + found.first < plan.backup_time) {
                             plan.backup_partner = -1;
                             plan.complete = false;

@@ -12,9 +12,9 @@ namespace edmd {
 
 using namespace simulation_internal;
 
-void Simulation::insert_in_cell(int i, int cell) {
+void Simulation::insert_in_cell(int i, int cell, bool cells_grow) {
     int& count = cell_count_[cell];
-    if (count == cell_capacity_ && lists_) cell_capacity_ = widen_blocks(cell_slots_, cell_count_, cell_capacity_, -1);
+    if (count == cell_capacity_ && cells_grow) cell_capacity_ = widen_blocks(cell_slots_, cell_count_, cell_capacity_, -1);
     if (count == cell_capacity_)
         throw SimulationError("more spheres in one cell than fit without overlapping: sphere " + std::to_string(identity_[i]) +
                               " overlaps its neighbours");
@@ -156,34 +156,45 @@ void Simulation::gather_sheared_columns(int cz, int first_raw, int count, int si
     }
 }
 
-void Simulation::predict(int i) {
+// Cell lists: the next cell crossing, and the collisions with the spheres of the 27 cells around.
+[[gnu::always_inline]] inline double Simulation::scan_neighbours(int i, const Particle& p, int& face, Candidates& found, CellScan) {
+    const int n = boundary_.cells;
+    const std::array<int, 3> index = coordinates_of(p.cell);
+    const auto [cx, cy, cz] = index;
+    const double crossing = crossing_time(i, index, face);
+    found = Candidates{crossing, crossing};  // a collision after the crossing need not be known yet
+    gathered_count_ = 0;
+    shift_count_ = 0;
+    if (cx > 0 && cx < n - 1 && cy > 0 && cy < n - 1 && cz > 0 && cz < n - 1) {
+        // An inner cell: no periodic or sheared images among its neighbours.
+        for (const int step : stencil_offsets_) gather(p.cell + step, -1);
+        evaluate_gathered<false>(i, p.position, p.velocity, found);
+    } else {
+        predict_near_boundary(cx, cy, cz);
+        evaluate_gathered<true>(i, p.position, p.velocity, found);
+    }
+    return crossing;
+}
+
+// Neighbour lists: the exit from the shell, and the collisions with the spheres of i's list.
+[[gnu::always_inline]] inline double Simulation::scan_neighbours(int i, const Particle& p, int& face, Candidates& found, ShellLists) {
+    const double exit = shell_exit_time(i);
+    face = shell_exit_face;
+    found = Candidates{exit, exit};  // a collision after the exit need not be known yet
+    evaluate_list(i, p.position, p.velocity, found);
+    return exit;
+}
+
+void Simulation::predict(int i) { lists_ ? predict_with<ShellLists>(i) : predict_with<CellScan>(i); }
+
+template <typename Search>
+void Simulation::predict_with(int i) {
     ++counters_.scans;
     const Particle& p = particles_[i];  // already advanced to now_
     int face = -1;
-    double crossing;  // the next change of neighbourhood: a cell crossing, or the shell exit
     Candidates found{never, never};
-    if (lists_) {
-        crossing = shell_exit_time(i);
-        face = shell_exit_face;
-        found = Candidates{crossing, crossing};  // a collision after the exit need not be known yet
-        evaluate_list(i, p.position, p.velocity, found);
-    } else {
-        const int n = boundary_.cells;
-        const std::array<int, 3> index = coordinates_of(p.cell);
-        const auto [cx, cy, cz] = index;
-        crossing = crossing_time(i, index, face);
-        found = Candidates{crossing, crossing};  // a collision after the crossing need not be known yet
-        gathered_count_ = 0;
-        shift_count_ = 0;
-        if (cx > 0 && cx < n - 1 && cy > 0 && cy < n - 1 && cz > 0 && cz < n - 1) {
-            // An inner cell: no periodic or sheared images among its neighbours.
-            for (const int step : stencil_offsets_) gather(p.cell + step, -1);
-            evaluate_gathered<false>(i, p.position, p.velocity, found);
-        } else {
-            predict_near_boundary(cx, cy, cz);
-            evaluate_gathered<true>(i, p.position, p.velocity, found);
-        }
-    }
+    // The next change of neighbourhood (a cell crossing, or the shell exit) and the collisions before it.
+    const double crossing = scan_neighbours(i, p, face, found, Search{});
     Plan& plan = plans_[i];
     plan.crossing_time = now_ + crossing;
     plan.crossing_face = face;
@@ -252,55 +263,60 @@ void Simulation::predict_near_boundary(int cx, int cy, int cz) {
     }
 }
 
-double Simulation::next_event_time() {
-    const int i = calendar_.top();
-    const double t = i >= 0 ? calendar_.time_of(i) : never;
-    return time_origin_ + std::min(t, boundary_.next_epoch_time());
-}
-
 // Prefetching: in a system larger than the cache every event starts with misses on records
 // nobody could know in advance, unless the events to come are read ahead. An event's reads form
 // chains three deep: the sphere's records (particle, event, plan, list); the listed neighbours and
 // the partner's records; the partner's neighbours. So each step asks for the first link of the
 // events due soon (the heap root's two children, one item of the next bucket), the second of the
 // likely next event, and the third of this event. No result depends on it.
+template <typename Search>
 void Simulation::prefetch_records(int i) const {
     __builtin_prefetch(&particles_[i]);
     __builtin_prefetch(&events_[i]);
     __builtin_prefetch(&plans_[i]);
     __builtin_prefetch(&affine_free_x_[i]);
     calendar_.prefetch(i);
-    if (lists_) {
-        __builtin_prefetch(&centre_[i]);
-        __builtin_prefetch(&list_count_[i]);
-        const std::int32_t* entries = &list_[static_cast<std::size_t>(i) * list_capacity_];
-        __builtin_prefetch(entries);
-        __builtin_prefetch(entries + list_capacity_ - 1);
-    }
+    prefetch_list(i, Search{});
 }
 
-void Simulation::prefetch_neighbours(int i) const {
-    if (!lists_) return;
+void Simulation::prefetch_list(int i, ShellLists) const {
+    __builtin_prefetch(&centre_[i]);
+    __builtin_prefetch(&list_count_[i]);
+    const std::int32_t* entries = &list_[static_cast<std::size_t>(i) * list_capacity_];
+    __builtin_prefetch(entries);
+    __builtin_prefetch(entries + list_capacity_ - 1);
+}
+
+void Simulation::prefetch_neighbours(int i, ShellLists) const {
     const std::int32_t* entries = &list_[static_cast<std::size_t>(i) * list_capacity_];
     const int count = list_count_[i];
     for (int k = 0; k < count; ++k) __builtin_prefetch(&particles_[entries[k] >> 5]);
 }
 
+template <typename Search>
 void Simulation::prefetch_ahead(int i) {
-    calendar_.visit_upcoming([this](int item) { prefetch_records(item); });
+    calendar_.visit_upcoming([this](int item) { prefetch_records<Search>(item); });
     if (const int next = calendar_.likely_next(); next >= 0) {
-        prefetch_neighbours(next);
-        if (events_[next].partner >= 0) prefetch_records(events_[next].partner);
+        prefetch_neighbours(next, Search{});
+        if (events_[next].partner >= 0) prefetch_records<Search>(events_[next].partner);
         if (plans_[next].backup_partner >= 0) __builtin_prefetch(&particles_[plans_[next].backup_partner]);
     }
-    if (events_[i].partner >= 0) prefetch_neighbours(events_[i].partner);
+    if (events_[i].partner >= 0) prefetch_neighbours(events_[i].partner, Search{});
 }
 
+// The neighbour search is chosen here, once per event; below, each kind of search has its own
+// copy of the hot path.
 StepResult Simulation::step() {
+    if (lists_) return step_with<ShellLists>();
+    return step_with<CellScan>();
+}
+
+template <typename Search>
+StepResult Simulation::step_with() {
     if (counters_.events >= next_reorder_) reorder(true);
     if (counters_.events >= next_retune_) retune_calendar();
     const int i = calendar_.top();
-    if (size() >= rule_.read_ahead_from && i >= 0) prefetch_ahead(i);
+    if (size() >= rule_.read_ahead_from && i >= 0) prefetch_ahead<Search>(i);
     const double t_event = i >= 0 ? calendar_.time_of(i) : never;
     const double t_shift = boundary_.next_epoch_time();
     if (i < 0 && !std::isfinite(t_shift))
@@ -319,19 +335,24 @@ StepResult Simulation::step() {
             ++counters_.stale;
             if (!take_backup(i)) {
                 advance(i);
-                predict(i);
+                predict_with<Search>(i);
             }
             return {EventKind::stale, time(), identity_[i]};
         }
-        collide(i, j);
+        collide<Search>(i, j);
         return {EventKind::collision, time(), identity_[i], identity_[j]};
     }
-    if (lists_) {
-        rebuild(i);
-        return {EventKind::shell_exit, time(), identity_[i]};
-    }
-    cross(i, -1 - event.partner);
+    return change_neighbourhood(i, -1 - event.partner, Search{});
+}
+
+StepResult Simulation::change_neighbourhood(int i, int face, CellScan) {
+    cross(i, face);
     return {EventKind::cell_crossing, time(), identity_[i]};
+}
+
+StepResult Simulation::change_neighbourhood(int i, int, ShellLists) {
+    rebuild(i);
+    return {EventKind::shell_exit, time(), identity_[i]};
 }
 
 void Simulation::run_collisions(std::int64_t count) {
@@ -339,6 +360,7 @@ void Simulation::run_collisions(std::int64_t count) {
     while (counters_.collisions < target) step();
 }
 
+template <typename Search>
 void Simulation::collide(int i, int j) {
     advance(i);
     advance(j);
@@ -381,8 +403,8 @@ void Simulation::collide(int i, int j) {
     if (dot(dr, g) >= 0.0) {
         // Round-off turned a grazing approach into separation: nothing to resolve.
         ++counters_.stale;
-        predict(i);
-        predict(j);
+        predict_with<Search>(i);
+        predict_with<Search>(j);
         return;
     }
 
@@ -395,8 +417,8 @@ void Simulation::collide(int i, int j) {
     ++a.collisions;
     ++b.collisions;
     ++counters_.collisions;
-    predict(i);
-    predict(j);
+    predict_with<Search>(i);
+    predict_with<Search>(j);
 }
 
 void Simulation::cross(int i, int face) {
@@ -429,9 +451,9 @@ void Simulation::cross(int i, int face) {
         --images_[i][axis];
     }
     remove_from_cell(i);
-    insert_in_cell(i, (index[2] * n + index[1]) * n + index[0]);
+    insert_in_cell(i, (index[2] * n + index[1]) * n + index[0], CellScan::cells_grow);
     ++counters_.crossings;
-    predict(i);
+    predict_with<CellScan>(i);
 }
 
 // Time until sphere i is δ/2 from its shell centre: the positive root of |dr + v t|² = (δ/2)²,
@@ -464,5 +486,9 @@ void Simulation::evaluate_list(int i, Vec3 ri, Vec3 vi, Candidates& found) const
 
 // shift_boundary (sheared_boundary.cpp) scans the newly facing column with the sheared evaluation.
 template void Simulation::evaluate_gathered<true>(int i, Vec3 ri, Vec3 vi, Candidates& found) const;
+
+// The predictions the cold parts (neighbour_lists.cpp, sheared_boundary.cpp) call for their own search.
+template void Simulation::predict_with<Simulation::CellScan>(int);
+template void Simulation::predict_with<Simulation::ShellLists>(int);
 
 }  // namespace edmd

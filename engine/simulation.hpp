@@ -178,6 +178,32 @@ private:
         }
     };
 
+    // The two neighbour searches, chosen once at set-up (lists_) and dispatched once per event
+    // (step, predict): each is a type whose overloads below are its part of the hot path, so the
+    // compiler makes one copy of step, collide and predict for each and neither tests a flag.
+    // - scan_neighbours: the next change of neighbourhood (its time, and `face`) and the collisions
+    //   before it, offered to `found`;
+    // - change_neighbourhood: that change happening (a cell crossing, or a shell exit and rebuild);
+    // - prefetch_list, prefetch_neighbours: what the search reads of a sphere's neighbours, ahead.
+    struct CellScan {  // cell lists 1 d wide (under shear, or the box too small for lists)
+        static constexpr bool cells_grow = false;  // a cell's capacity is Kepler's bound: never grows
+    };
+    struct ShellLists {  // neighbour lists of the spheres within 1 + δ (at rest; neighbour_lists.cpp)
+        static constexpr bool cells_grow = true;  // cells 1 + δ wide, of a small capacity that grows
+    };
+    template <typename Search>
+    StepResult step_with();
+    template <typename Search>
+    void predict_with(int i);
+    double scan_neighbours(int i, const Particle& p, int& face, Candidates& found, CellScan);
+    double scan_neighbours(int i, const Particle& p, int& face, Candidates& found, ShellLists);
+    StepResult change_neighbourhood(int i, int face, CellScan);
+    StepResult change_neighbourhood(int i, int face, ShellLists);
+    void prefetch_list(int, CellScan) const {}
+    void prefetch_list(int i, ShellLists) const;
+    void prefetch_neighbours(int, CellScan) const {}
+    void prefetch_neighbours(int i, ShellLists) const;
+
     void build_cells();
     // (cx, cy, cz) of a cell, cell = (cz n + cy) n + cx. Computed, not looked up: a table of
     // every cell's coordinates misses the cache in large systems, two divisions do not.
@@ -187,7 +213,7 @@ private:
         return {cell - row * n, row % n, row / n};
     }
     void advance(int i);
-    void predict(int i);
+    void predict(int i);  // for the cold parts: predict_with the run's search
     void predict_near_boundary(int cx, int cy, int cz);
     bool take_backup(int i);
     double crossing_time(int i, const std::array<int, 3>& index, int& face) const;  // index: i's cell (cx, cy, cz)
@@ -198,6 +224,7 @@ private:
     static void offer_nearest(int count, const Separation& separation, const Partner& partner, Candidates& found);
     template <bool shifted>
     void evaluate_gathered(int i, Vec3 ri, Vec3 vi, Candidates& found) const;
+    template <typename Search>
     void collide(int i, int j);
     void cross(int i, int face);
     // Neighbour lists (lists_ only).
@@ -209,15 +236,16 @@ private:
     void rebuild(int i);
     void offer_new_partner(int j, int i, int code);  // code: the image of i that j's entry names
     void shift_boundary();
-    void insert_in_cell(int i, int cell);
+    void insert_in_cell(int i, int cell, bool cells_grow);
     void remove_from_cell(int i);
     double add_kinetic_integral(const Particle& p, double t0, double t1, std::array<double, 6>& sum) const;
     double fluctuating_x_integral(const Particle& p, double t0, double t1) const;
     std::pair<double, double> fluctuating_x_line(const Particle& p, double t0) const;
     void retune_calendar();
     void reorder(bool reschedule);
+    template <typename Search>
     void prefetch_records(int i) const;
-    void prefetch_neighbours(int i) const;
+    template <typename Search>
     void prefetch_ahead(int i);
     double rebase_time();
     Accumulators flights_counted_to(double local_time) const;

@@ -25,6 +25,12 @@ void Simulation::wrapped_position_at(int id, double t, Vec3& r, std::array<std::
     }
 }
 
+double Simulation::next_event_time() {
+    const int i = calendar_.top();
+    const double t = i >= 0 ? calendar_.time_of(i) : never;
+    return time_origin_ + std::min(t, boundary_.next_epoch_time());
+}
+
 // The public interface speaks the run's time t; inside, clocks count from time_origin_.
 Vec3 Simulation::position_at(int id, double t) const { return position_of(index_of_[id], t - time_origin_); }
 

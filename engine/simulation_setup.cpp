@@ -111,7 +111,7 @@ void Simulation::build_cells() {
         int index[3];
         for (int axis = 0; axis < 3; ++axis)
             index[axis] = std::clamp(static_cast<int>(std::floor(particles_[i].position[axis] / w)), 0, n - 1);
-        insert_in_cell(i, (index[2] * n + index[1]) * n + index[0]);
+        insert_in_cell(i, (index[2] * n + index[1]) * n + index[0], lists_);
     }
 }
 
