@@ -208,6 +208,12 @@ $(P)/tables/summary.tsv: $(RUNS) $(EDSTAT)
 	@mkdir -p $(@D)
 	$(STAT) summary --no-wall-clock $(RUNS:$(P)/%=%) -o tables/summary.tsv
 
+# What every run was made with, from its run file (the scripts of study/ read this, never the
+# configs), and the hard-sphere values of its state point: a restatement of inputs, not hashed.
+$(P)/tables/parameters.tsv: $(RUNS) $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) summary --parameters $(RUNS:$(P)/%=%) -o tables/parameters.tsv
+
 # Wall-clock speed of every run: reported, never hashed.
 $(P)/tables/timing.tsv: $(RUNS) $(EDSTAT)
 	@mkdir -p $(@D)
@@ -226,18 +232,21 @@ $(SHEARED:%=$(P)/tables/fit-power-%.tsv): $(P)/tables/fit-power-%.tsv: $(P)/tabl
 $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv): $(P)/tables/fit-tail-%.tsv: $(P)/tables/vacf-%.tsv $(EDSTAT) $(P)/preset.mk
 	$(STAT) fit tables/vacf-$*.tsv --column psi --abs --x t --model power --window $(or $(PRESET_ELASTIC_TAIL_$*),$(PRESET_ELASTIC_TAIL)) -o tables/fit-tail-$*.tsv
 
-# The stability map: a summary of the outcome runs that completed, then each run's verdict.
-$(P)/tables/stability-runs.tsv: $(OUTCOMES) $(EDSTAT)
+# The stability map: a summary of the outcome runs that completed and their parameters, then each
+# run's verdict.
+$(P)/tables/stability-runs.tsv $(P)/tables/stability-parameters.tsv &: $(OUTCOMES) $(EDSTAT)
 	@mkdir -p $(@D)
 	cd $(P) && completed=$$(LC_ALL=C grep -l '^status 0$$' $(sort $(OUTCOMES:$(P)/%=%)) | sed 's|^outcomes/\(.*\)\.txt$$|runs/\1.h5|'); \
-	  $(abspath $(EDSTAT)) summary --no-wall-clock $$completed -o tables/stability-runs.tsv
+	  $(abspath $(EDSTAT)) summary --no-wall-clock $$completed -o tables/stability-runs.tsv && \
+	  $(abspath $(EDSTAT)) summary --parameters $$completed -o tables/stability-parameters.tsv
 $(P)/tables/stability.tsv: $(P)/tables/stability-runs.tsv $(OUTCOMES) study/stability.py study/tables.py
 	$(PYTHON) study/stability.py $(P) $(PRESET_OUTCOME_RUNS)
 
 # Cost against error over the ladders (sweeps with `ladder = true`, listed by edpreset in
 # ladders.tsv): wall-clock seconds inside, so like timing.tsv it is shown but not hashed.
 LADDER := $(PRESET_LADDER_RUNS)
-$(P)/tables/cost_error.tsv: $(P)/ladders.tsv $(P)/tables/summary.tsv $(P)/tables/timing.tsv study/cost_error.py study/tables.py \
+$(P)/tables/cost_error.tsv: $(P)/ladders.tsv $(P)/tables/summary.tsv $(P)/tables/timing.tsv $(P)/tables/parameters.tsv \
+    study/cost_error.py study/tables.py \
     $(LADDER:%=$(P)/tables/vacf-%.tsv) $(patsubst %,$(P)/tables/fit-exp-%.tsv,$(filter $(SHEARED),$(LADDER)))
 	$(PYTHON) study/cost_error.py $(P)
 
@@ -252,12 +261,14 @@ STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/t
 TAILS_TABLES := $(if $(filter tails tails-elastic,$(foreach f,$(PRESET_FIGURES),$(PRESET_FIGURE_PRESET_TABLES_$(f)))),\
                   $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv)
 $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.tsv &: $(ANALYSED:%=$(P)/tables/vacf-%.tsv) \
-    $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv) $(P)/tables/summary.tsv $(P)/preset.mk $(P)/sets.tsv \
+    $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv) $(P)/tables/summary.tsv $(P)/tables/parameters.tsv $(P)/preset.mk $(P)/sets.tsv \
     study/tails.py study/hard_spheres.py study/tables.py
 	$(PYTHON) study/tails.py $(P)
 
-# Every table the figures and the report read; the hash manifest lists exactly these.
+# Every table the figures and the report read; the hash manifest lists exactly these. The report
+# also reads the wall-clock timing and the runs' parameters, which are shown but not hashed.
 HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv $(STABILITY_TABLES) $(TAILS_TABLES)
+SHOWN_TABLES := $(P)/tables/timing.tsv $(P)/tables/parameters.tsv $(if $(STABILITY_TABLES),$(P)/tables/stability-parameters.tsv)
 
 # ---------------------------------------------------------------- figures
 
@@ -301,7 +312,7 @@ $(P)/shown.list: FORCE
 $(addsuffix /results.stamp,$(SHOWN_DIRS)):
 	@echo "report: $(@D) holds no finished results of preset $(notdir $(@D)): make results PRESET=$(notdir $(@D)) first (make all does)"; exit 1
 $(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/tails_report.py study/hard_spheres.py \
-    study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv $(P)/preset.mk $(P)/sets.tsv \
+    study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(SHOWN_TABLES) $(P)/preset.mk $(P)/sets.tsv \
     $(P)/shown.list $(addsuffix /results.stamp,$(SHOWN_DIRS) $(FIRST_BUILT))
 	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(addprefix --shown ,$(SHOWN_DIRS) $(FIRST_BUILT))
 	cd $(P) && SOURCE_DATE_EPOCH=$(REPORT_DATE) FORCE_SOURCE_DATE=1 TZ=UTC \
@@ -311,7 +322,7 @@ $(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_r
 # A preset with report = false (methods) ends at its figures: the paper's report shows them.
 # results.stamp is newer than every one of them: what a report that shows this preset depends on.
 results: $(P)/results.stamp
-$(P)/results.stamp: $(FIGURES) $(HASHED_TABLES) $(P)/tables/timing.tsv
+$(P)/results.stamp: $(FIGURES) $(HASHED_TABLES) $(SHOWN_TABLES)
 	@touch $@
 study: $(if $(PRESET_REPORT),$(P)/report.pdf,results)
 

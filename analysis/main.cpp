@@ -17,6 +17,7 @@
 #include "input_files.hpp"
 #include "order_table.hpp"
 #include "output_file.hpp"
+#include "parameters_table.hpp"
 #include "summary_table.hpp"
 #include "table_reader.hpp"
 #include "tools_version.hpp"
@@ -30,6 +31,7 @@ struct Options {
     std::string gr_output;
     bool gr_given = false;
     bool no_wall_clock = false;
+    bool parameters = false;
     std::string fit_input, fit_column, fit_model = "power", fit_x = "t";
     bool fit_abs = false;
     analysis::FitWindowOptions window;
@@ -61,6 +63,9 @@ void add_run_commands(CLI::App& app, Options& o) {
     app.get_subcommand("q6")->add_option("--gr", o.gr_output, "also write the slabs' 2D g(r) to this table ('-': standard output)");
     app.get_subcommand("summary")->add_flag("--no-wall-clock", o.no_wall_clock,
                                             "leave out collisions_per_s and wall_s, so identical runs give identical bytes");
+    app.get_subcommand("summary")->add_flag("--parameters", o.parameters,
+                                            "the parameters table instead: each run's config, box edge and the "
+                                            "hard-sphere values of its state point (Carnahan-Starling, Enskog, sound speed)");
 }
 
 void add_fit_command(CLI::App& app, Options& o) {
@@ -139,6 +144,12 @@ void run_q6(const Options& o) {
 }
 
 void run_reduction(const Options& o, bool vacf, bool msd) {
+    if (o.parameters) {
+        std::vector<analysis::RunParameters> runs;
+        for (const auto& path : o.inputs) runs.push_back(analysis::read_parameters(path));
+        analysis::write_table(o.output, analysis::parameters_table(runs, o.command));
+        return;
+    }
     std::vector<analysis::RunData> runs;
     for (const auto& path : o.inputs) runs.push_back(analysis::read_run(path, vacf, msd));
     analysis::PoolOptions pool = o.pool;

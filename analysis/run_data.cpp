@@ -170,6 +170,24 @@ RunData read_run(const std::string& path, bool need_vacf, bool need_msd) {
     return run;
 }
 
+RunParameters read_parameters(const std::string& path) {
+    const h5::Handle file = open_run_file(path);
+    RunParameters run;
+    run.path = path;
+    try {
+        const std::string config = h5::read_string(file, "/parameters/config");
+        run.state = parse_state_point(config, path);
+        run.protocol = parse_run_protocol(config, path);
+        const std::vector<double> edges = h5::read_doubles(file, "/particles/all/box/edges/value");
+        if (edges.size() < 9 || !(edges[0] > 0.0))
+            throw InputError(path + ": /particles/all/box/edges/value holds no positive box edge");
+        run.box_length = edges[0];
+    } catch (const h5::Error& e) {
+        throw InputError(path + ": " + e.what());
+    }
+    return run;
+}
+
 Frames read_frames(const std::string& path) {
     const h5::Handle file = open_run_file(path);
     Frames frames;

@@ -75,6 +75,16 @@ struct Frames {
 // empty or of the wrong shape.
 Frames read_frames(const std::string& path);
 
+// What a run was: its state point and protocol (from the stored config) and its box edge (the
+// first stored frame's, which is the engine's box bit for bit).
+struct RunParameters {
+    std::string path;
+    StatePoint state;
+    RunProtocol protocol;
+    double box_length = 0.0;
+};
+RunParameters read_parameters(const std::string& path);
+
 // Reads what the tables need; `need_vacf` / `need_msd` make those groups required (the msd is read
 // when present in any case, for D).
 RunData read_run(const std::string& path, bool need_vacf, bool need_msd);

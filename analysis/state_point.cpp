@@ -22,15 +22,41 @@ T required_key(const toml::table& config, const char* section, const char* key, 
     return *value;
 }
 
-}  // namespace
-
-StatePoint parse_state_point(const std::string& config_text, const std::string& path) {
-    toml::table config;
+toml::table parse_config_text(const std::string& config_text, const std::string& path) {
     try {
-        config = toml::parse(config_text);
+        return toml::parse(config_text);
     } catch (const toml::parse_error& e) {
         throw InputError(path + ": /parameters/config is not valid TOML: " + std::string(e.description()));
     }
+}
+
+// The text of [section] key, or InputError naming it.
+std::string required_text(const toml::table& config, const char* section, const char* key, const std::string& path) {
+    const std::optional<std::string> value = config[section][key].value<std::string>();
+    if (!value)
+        throw InputError(path + ": /parameters/config has no text [" + std::string(section) + "] " + key +
+                         " (not a config written by edsim)");
+    return *value;
+}
+
+}  // namespace
+
+RunProtocol parse_run_protocol(const std::string& config_text, const std::string& path) {
+    const toml::table config = parse_config_text(config_text, path);
+    RunProtocol p;
+    p.start = required_text(config, "system", "start", path);
+    p.correlator = required_text(config, "sample", "correlator", path);
+    p.equilibration = required_key<double>(config, "run", "equilibration", path);
+    p.production = required_key<double>(config, "run", "production", path);
+    p.blocks = required_key<std::int64_t>(config, "run", "blocks", path);
+    p.interval = required_key<double>(config, "sample", "interval", path);
+    p.thermo_interval = required_key<double>(config, "sample", "thermo_interval", path);
+    p.snapshot_interval = required_key<double>(config, "sample", "snapshot_interval", path);
+    return p;
+}
+
+StatePoint parse_state_point(const std::string& config_text, const std::string& path) {
+    const toml::table config = parse_config_text(config_text, path);
     StatePoint s;
     s.particles = required_key<std::int64_t>(config, "system", "particles", path);
     s.packing_fraction = required_key<double>(config, "system", "packing_fraction", path);

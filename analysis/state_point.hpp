@@ -16,6 +16,17 @@ struct StatePoint {
     std::int64_t seed = 0;
 };
 
+// How a run was made, beside its state point: the start, the run's length and its sampling.
+struct RunProtocol {
+    std::string start, correlator;
+    double equilibration = 0.0, production = 0.0;  // collisions per particle
+    std::int64_t blocks = 0;
+    double interval = 0.0, thermo_interval = 0.0, snapshot_interval = 0.0;  // tau
+};
+
+// Parses the protocol from `config_text`, with the errors of parse_state_point.
+RunProtocol parse_run_protocol(const std::string& config_text, const std::string& path);
+
 // Parses the state point from `config_text`; throws InputError naming `path` and the missing or
 // unusable key when the text is not TOML or lacks a state key.
 StatePoint parse_state_point(const std::string& config_text, const std::string& path);

@@ -37,6 +37,8 @@ std::string row_text(const Table& table, std::size_t r) {
     std::string line;
     const auto& row = table.rows[r];
     if (!table.row_labels.empty()) line.append(table.row_labels.at(r)).append(row.empty() ? "" : "\t");
+    if (!table.row_words.empty())
+        for (const std::string& word : table.row_words.at(r)) line.append(word).append("\t");
     for (std::size_t k = 0; k < row.size(); ++k) line.append(k ? "\t" : "").append(format_number(row[k]));
     return line.append("\n");
 }

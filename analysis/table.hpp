@@ -18,6 +18,8 @@ struct Table {
     std::vector<Column> columns;
     std::vector<std::vector<double>> rows;
     std::vector<std::string> row_labels;  // when set, a first text column (named by columns[0])
+    // When set, more text columns after the label, one list per row (named by columns[1] on).
+    std::vector<std::vector<std::string>> row_words;
 };
 
 std::string format_number(double value);

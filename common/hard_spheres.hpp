@@ -32,6 +32,25 @@ inline double enskog_mean_free_time(double packing_fraction, double temperature)
                   std::sqrt(std::numbers::pi * temperature));
 }
 
+// The adiabatic sound speed of the Carnahan–Starling fluid, c² = T [d(φZ)/dφ + (2/3) Z²] (P = ρTZ,
+// c_v = 3/2), with d(φZ)/dφ = (1 + 4φ + 4φ² − 4φ³ + φ⁴) / (1 − φ)⁴. Given here at T = 1: every
+// hard-sphere speed scales as √T.
+inline double sound_speed_at_unit_temperature(double phi) {
+    const double z = carnahan_starling_z(phi);
+    const double d_phi_z = (1 + 4 * phi + 4 * phi * phi - 4 * phi * phi * phi + phi * phi * phi * phi) / std::pow(1 - phi, 4);
+    return std::sqrt(d_phi_z + 2.0 / 3.0 * z * z);
+}
+
+// Enskog's kinematic viscosity ν = η / (ρ m) of the dense hard-sphere fluid (Chapman & Cowling),
+// η = η₀ [1/g + 0.8 (4φ) + 0.7614 (4φ)² g], η₀ = 1.016 (5/16) √(T/π), g = g(1) of
+// Carnahan–Starling. At T = 1: ν scales as √T.
+inline double enskog_kinematic_viscosity_at_unit_temperature(double phi) {
+    const double g = carnahan_starling_contact(phi);
+    const double eta0 = 1.016 * 5.0 / 16.0 / std::sqrt(std::numbers::pi);
+    const double y = 4.0 * phi;
+    return eta0 * (1.0 / g + 0.8 * y + 0.7614 * y * y * g) / number_density(phi);
+}
+
 // The degrees of freedom of the fluctuating velocities, 3(N − 1): Σ Δu = 0 is conserved. The
 // temperature is T = 2 E_kin / (3(N − 1)) = Σ |Δu|² / (3(N − 1)).
 inline double degrees_of_freedom(double particles) { return 3.0 * (particles - 1.0); }

@@ -13,13 +13,11 @@ left out. In a correlator comparison the reference is the exact run of equal len
 run's wall-clock seconds on one core (from timing.tsv), so this table is not reproducible byte for
 byte and is not hashed.
 """
-import math
 import sys
-import tomllib
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from tables import Table, ladder_groups  # noqa: E402
+from tables import Table, ladder_groups, run_parameters  # noqa: E402
 
 # (ladder, quantity, how to read it from a run's tables) - lags in the table's own time column
 LAGS = {'elastic': ('t', [0.1, 0.5]), 'sheared': ('shear_strain', [0.05, 0.1]),
@@ -54,13 +52,13 @@ def quantities(case, run, tables, summary):
     return out
 
 
-def kind_of(configs):
-    """elastic, sheared or correlators: what a ladder measures, from its runs' configs."""
-    if len({c['sample'].get('correlator', 'multitau') for c in configs.values()}) > 1:
+def kind_of(parameters):
+    """elastic, sheared or correlators: what a ladder measures, from its runs' parameters."""
+    if len({p['correlator'] for p in parameters.values()}) > 1:
         return 'correlators'
-    sheared = {c['dynamics'].get('shear_rate', 0.0) > 0 for c in configs.values()}
+    sheared = {p['shear_rate'] > 0 for p in parameters.values()}
     if len(sheared) > 1:
-        raise SystemExit('cost_error.py: a ladder mixes sheared and elastic runs: ' + ', '.join(sorted(configs)))
+        raise SystemExit('cost_error.py: a ladder mixes sheared and elastic runs: ' + ', '.join(sorted(parameters)))
     return 'sheared' if sheared.pop() else 'elastic'
 
 
@@ -69,15 +67,16 @@ def main():
     tables = directory / 'tables'
     summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
     timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
+    every = run_parameters(directory)
     rows = []
     for group, runs in ladder_groups(directory).items():
-        configs = {r: tomllib.loads((directory / 'configs' / f'{r}.toml').read_text()) for r in runs}
-        case = kind_of(configs)
-        size = {r: (configs[r]['system']['particles'], configs[r]['run']['production']) for r in runs}
+        parameters = {r: every[r] for r in runs}
+        case = kind_of(parameters)
+        size = {r: (parameters[r]['N'], parameters[r]['production']) for r in runs}
         for r in runs:
             # The reference: the run with the most collisions; for the correlator pair, the exact one of equal length.
             if case == 'correlators':
-                reference = next(x for x in runs if size[x] == size[r] and configs[x]['sample']['correlator'] == 'exact')
+                reference = next(x for x in runs if size[x] == size[r] and parameters[x]['correlator'] == 'exact')
             else:
                 reference = max(runs, key=lambda x: (size[x][0] * size[x][1], size[x][0]))
             ref_values = {q: v for q, v, _ in quantities(case, reference, tables, summary)}
@@ -88,7 +87,7 @@ def main():
                     distance, against = float('nan'), 'reference'
                 else:
                     distance, against = abs(value - ref_values[q]), reference
-                rows.append([r, case if case != 'correlators' else 'correlators-' + configs[r]['sample']['correlator'],
+                rows.append([r, case if case != 'correlators' else 'correlators-' + parameters[r]['correlator'],
                              size[r][0], size[r][1], timing[r]['wall_s'], q, value, error, distance, against])
     lines = ['# study/cost_error.py ' + str(directory),
              '# one row per run and quantity: value, statistical error (jackknife over blocks; nan where the table '

@@ -2,11 +2,10 @@
 """The methods preset's sections of the paper's report: the two starts, the stability map, cost
 against error, and what a bigger model changes. Read by report.py when the methods results exist."""
 import math
-import tomllib
 from pathlib import Path
 
 from stability import VERDICTS
-from tables import Table, ladder_groups, markdown_table, number, phi_text, with_error
+from tables import Table, ladder_groups, markdown_table, number, phi_text, run_parameters, with_error
 
 # The report's table shows study/stability.py's verdicts in this order: the runs that went on first.
 VERDICT_DISPLAY = ('steady', 'clustered', 'banded', 'ordered', 'collapse', 'overlap', 'failed')
@@ -65,12 +64,12 @@ class Methods:
 
     def __init__(self, directory, study):
         """`study`: the report's own preset, whose protocol the sections compare the methods runs with."""
-        first = study.configs[study.runs[0]]
-        self.study_n = first['system']['particles']
+        first = study.parameters[study.runs[0]]
+        self.study_n = first['N']
         # The production of one state point: its replicas pooled.
-        self.study_production = first['run']['production'] * len(study.members[study.runs[0]])
+        self.study_production = first['production'] * len(study.members[study.runs[0]])
         fluid = [r for r in study.runs if r in study.fluid_only]
-        self.fluid_n = study.configs[fluid[0]]['system']['particles'] if fluid else None
+        self.fluid_n = study.parameters[fluid[0]]['N'] if fluid else None
         self.msd_reach = min((max(study.msd[r].column('shear_strain')) for r in study.sheared), default=float('nan'))
         self.dir = Path(directory)
         tables = self.dir / 'tables'
@@ -78,13 +77,13 @@ class Methods:
         self.stability = Table(tables / 'stability.tsv').records()
         self.tails = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.summary if (tables / f'fit-tail-{r}.tsv').exists()}
         self.vacf = {r: Table(tables / f'vacf-{r}.tsv') for r in self.summary}
-        self.configs = {p.stem: tomllib.loads(p.read_text()) for p in sorted((self.dir / 'configs').glob('*.toml'))}
+        # The runs' parameters, those of the stability map's completed runs beside (a run that failed has no run file).
+        self.parameters = run_parameters(self.dir) | run_parameters(self.dir, 'stability-parameters.tsv')
 
     def protocol(self, run):
         """N and the run lengths of one run, as the captions state them."""
-        c = self.configs[run]
-        return (f"N = {c['system']['particles']}, {number(c['run']['equilibration'])} + "
-                f"{number(c['run']['production'])} collisions per particle")
+        c = self.parameters[run]
+        return f"N = {c['N']}, {number(c['equilibration'])} + {number(c['production'])} collisions per particle"
 
     def figure(self, name):
         return f'../{self.dir.name}/figures/{name}.pdf'
@@ -123,10 +122,10 @@ class Methods:
         worst = max((row['max_overlap'] for row in self.stability if math.isfinite(row['max_overlap'])), default=float('nan'))
         paper = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
         paper_ok = all(row['verdict'] == 'steady' for row in paper)
-        first = self.stability[0]['run']
+        first = next(row['run'] for row in self.stability if row['run'] in self.parameters)  # they share the protocol
         tc = max(row['tc_time'] for row in self.stability)
-        return (f'![Sheared runs ({self.protocol(first)}, $\\dot\\gamma$ = {number(self.configs[first]["dynamics"]["shear_rate"])}, '
-                f'start {self.configs[first]["system"]["start"]}) over restitution and packing fraction, without (left) and with (right) the TC model ($t_c$ = {number(tc)}). What to see: '
+        return (f'![Sheared runs ({self.protocol(first)}, $\\dot\\gamma$ = {number(self.parameters[first]["shear_rate"])}, '
+                f'start {self.parameters[first]["start"]}) over restitution and packing fraction, without (left) and with (right) the TC model ($t_c$ = {number(tc)}). What to see: '
                 f'where event-driven dynamics of inelastic spheres stops working (inelastic collapse) and what the TC '
                 f'model buys.]({self.figure("stability")})\n\n' + table +
                 f'\n\nLargest overlap in any completed run: {number(worst)} d. The paper\'s state points '

@@ -4,7 +4,7 @@
     report.py TEMPLATE PRESET_DIR PRESET_NAME OUTPUT.md [--shown DIR ...]
 
 The template's `{{key}}` placeholders are replaced by values computed here from the tables in
-PRESET_DIR/tables and the configs in PRESET_DIR/configs; `{{table:name}}` by a Markdown table.
+PRESET_DIR/tables (what each run was made with from tables/parameters.tsv); `{{table:name}}` by a Markdown table.
 A placeholder this script cannot fill is an error: no number in the report is typed by hand.
 The claims of the paper are judged here, each with the rule used stated beside the verdict; the
 methods preset's sections come from methods_report.py, the tails preset's from tails_report.py
@@ -14,14 +14,13 @@ import argparse
 import math
 import re
 import subprocess
-import sys
-import tomllib
 from pathlib import Path
 
 from hard_spheres import sound_crossing_time
 from methods_report import Methods
 from tails_report import Tails
-from tables import Table, ladder_groups, make_list, markdown_table, number, phi_text, pooled_record, set_members, with_error
+from tables import (Table, ladder_groups, make_list, markdown_table, number, phi_text, pooled_record, run_parameters,
+                    set_members, with_error)
 
 
 class Study:
@@ -49,8 +48,8 @@ class Study:
         self.fit_exp = {r: Table(tables / f'fit-exp-{r}.tsv') for r in self.sheared}
         self.fit_power = {r: Table(tables / f'fit-power-{r}.tsv') for r in self.sheared}
         self.fit_tail = {r: Table(tables / f'fit-tail-{r}.tsv') for r in self.elastic}
-        self.configs = {r: tomllib.loads((self.dir / 'configs' / f'{self.members[r][0]}.toml').read_text())
-                        for r in self.runs}
+        every = run_parameters(self.dir)
+        self.parameters = {r: every[self.members[r][0]] for r in self.runs}  # a set's runs share them but the seed
 
     def is_crystal(self, r):
         """A set whose tables show a crystal: a final state with Q6 above 0.2, unless only the fluid's
@@ -101,31 +100,31 @@ class Study:
         v = {'preset': self.preset, 'runs': str(len(every_run)), 'sets': str(len(self.runs))}
         wall = sum(self.timing[r]['wall_s'] for r in self.runs)
         v['cpu_minutes'] = number(wall / 60)
-        collisions = sum((self.configs[r]['run']['production'] + self.configs[r]['run']['equilibration'])
-                         * self.configs[r]['system']['particles'] * len(self.members[r]) for r in self.runs)
+        collisions = sum((self.parameters[r]['production'] + self.parameters[r]['equilibration'])
+                         * self.parameters[r]['N'] * len(self.members[r]) for r in self.runs)
         v['total_collisions'] = number(collisions)
         v['mean_speed'] = number(collisions / wall)
         protocol = [r for r in self.runs if r not in self.fluid_only]
-        first = self.configs[protocol[0] if protocol else self.runs[0]]
-        v['N'] = str(first['system']['particles'])
+        first = self.parameters[protocol[0] if protocol else self.runs[0]]
+        v['N'] = str(first['N'])
         v['replicas'] = str(len(self.members[protocol[0] if protocol else self.runs[0]]))
-        v['equilibration'] = number(first['run']['equilibration'])
-        v['production'] = number(first['run']['production'])
-        v['blocks'] = str(first['run']['blocks'])
-        v['interval'] = number(first['sample']['interval'])
+        v['equilibration'] = number(first['equilibration'])
+        v['production'] = number(first['production'])
+        v['blocks'] = str(first['blocks'])
+        v['interval'] = number(first['interval'])
         v['engine_line'] = self.engine_line()
         crystals = [r for r in self.runs if self.is_crystal(r)]
         v['crystallised_runs'] = ', '.join(crystals) if crystals else 'none'
         fluid = [r for r in self.runs if r in self.fluid_only]
         if fluid:
-            c = self.configs[fluid[0]]
+            c = self.parameters[fluid[0]]
             v['fluid_sets'] = ', '.join(fluid)
-            v['fluid_N'] = str(c['system']['particles'])
+            v['fluid_N'] = str(c['N'])
             v['fluid_replicas'] = str(len(self.members[fluid[0]]))
-            v['fluid_equilibration'] = number(c['run']['equilibration'])
-            v['fluid_production'] = number(c['run']['production'])
+            v['fluid_equilibration'] = number(c['equilibration'])
+            v['fluid_production'] = number(c['production'])
             v['fluid_blocks'] = '; '.join(
-                f"{r}: {int(self.summary[r]['fluid_blocks'])} of {int(c['run']['blocks']) * len(self.members[r])}"
+                f"{r}: {int(self.summary[r]['fluid_blocks'])} of {c['blocks'] * len(self.members[r])}"
                 for r in fluid)
         else:
             for key in ('fluid_sets', 'fluid_N', 'fluid_replicas', 'fluid_equilibration', 'fluid_production', 'fluid_blocks'):
@@ -159,10 +158,10 @@ class Study:
     def table_runs(self):
         rows = []
         for r in self.runs:
-            s, c, t = self.summary[r], self.configs[r], self.timing[r]
+            s, c, t = self.summary[r], self.parameters[r], self.timing[r]
             rows.append([r, phi_text(s), number(s['restitution']), number(s['shear_rate']), int(s['N']),
-                         self.seeds(r), c['system']['start'], number(c['run']['equilibration']),
-                         number(c['run']['production']), number(c['sample']['interval']), number(t['wall_s']),
+                         self.seeds(r), c['start'], number(c['equilibration']),
+                         number(c['production']), number(c['interval']), number(t['wall_s']),
                          number(t['collisions_per_s'])])
         return markdown_table(['set', '$\\phi$', '$e$', '$\\dot\\gamma$', 'N', 'seeds', 'start', 'equil.', 'prod.',
                                'sample $\\Delta t$', 'wall s', 'coll./s'], rows)
@@ -171,7 +170,7 @@ class Study:
         rows = []
         for r in self.runs:
             s = self.summary[r]
-            blocks = self.configs[r]['run']['blocks'] * s['replicas']
+            blocks = self.parameters[r]['blocks'] * s['replicas']
             rows.append([r + ('$^\\ddagger$' if r in self.fluid_only else ''), number(s['T']), number(s['T_over_shear2']),
                          number(s['Z']), number(s['Z_CS']),
                          number(s['Pxy']), number(s['collision_rate']),
@@ -209,10 +208,9 @@ class Study:
         for r in self.elastic:
             f = self.fit_tail[r]
             alpha, err = f.first('alpha'), f.first('alpha_err')
-            s = self.summary[r]
             rows.append([r, with_error(alpha, err), self.interval(f, 'alpha')[0], self.power_law_range(f),
                          f"{number(f.first('t_min'))} .. {number(f.first('t_max'))}",
-                         number(sound_crossing_time(s['phi'], s['N']), 2)])
+                         number(sound_crossing_time(self.parameters[r]), 2)])
         return markdown_table(['set', '$\\alpha$ of $|\\psi| \\propto t^{-\\alpha}$', '95 % + syst.',
                                'power-law range', 'window ($t/\\tau$)', '$L/c$ ($\\tau$)'], rows)
 
@@ -432,14 +430,14 @@ class Study:
             return [text, 'the methods preset was not built', 'untestable here: no runs at several $N$', rule]
         tables = self.methods / 'tables'
         summary = {r['run']: r for r in Table(tables / 'summary.tsv').records()}
+        parameters = run_parameters(self.methods)
         longest = {}
         for runs in ladder_groups(self.methods).values():
             for r in runs:
                 s = summary.get(r)
                 if s is None or s['shear_rate'] <= 0:
                     continue
-                config = tomllib.loads((self.methods / 'configs' / f'{r}.toml').read_text())
-                length = config['run']['production']
+                length = parameters[r]['production']
                 if s['N'] not in longest or length > longest[s['N']][0]:
                     longest[s['N']] = (length, s['Pxy'] / s['shear_rate'] ** 2, s['Pxy_err'] / s['shear_rate'] ** 2)
         sizes = sorted(longest)

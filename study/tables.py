@@ -61,6 +61,17 @@ def set_members(preset_dir):
     return pairs(Path(preset_dir) / 'sets.tsv')
 
 
+def run_parameters(preset_dir, name='parameters.tsv'):
+    """{run: record} of what each run was made with, as its run file states it (tables/parameters.tsv,
+    `edstat summary --parameters`): start, correlator, N, phi, lengths, sampling, the box edge and the
+    hard-sphere values of its state point. The scripts read these and never the configs edpreset wrote."""
+    records = {r['run']: r for r in Table(Path(preset_dir) / 'tables' / name).records()}
+    for r in records.values():
+        for key in ('N', 'seed', 'blocks'):
+            r[key] = int(r[key])
+    return records
+
+
 def make_list(preset_dir, variable):
     """The words of one `VARIABLE := ...` line of the make fragment edpreset writes."""
     for line in (Path(preset_dir) / 'preset.mk').read_text().splitlines():

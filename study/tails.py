@@ -33,8 +33,8 @@ import math
 import sys
 from pathlib import Path
 
-from hard_spheres import box_length, enskog_kinematic_viscosity, sound_crossing_time, transverse_mode_time
-from tables import Table, make_list, pooled_record, set_members
+from hard_spheres import enskog_kinematic_viscosity, sound_crossing_time, transverse_mode_time
+from tables import Table, make_list, pooled_record, run_parameters, set_members
 
 
 def student_t975(dof):
@@ -98,12 +98,13 @@ def seed_mean_and_error(directory, runs, key):
 def sheared_rows(directory, summary, sheared):
     rows = []
     members = set_members(directory)
+    parameters = run_parameters(directory)
     for s in sheared:
-        run = summary[s]
+        run, box = summary[s], parameters[members[s][0]]
         phi, n, temperature, rate = run['phi'], int(run['N']), run['T'], run['shear_rate']
         pxy, pxy_err = seed_mean_and_error(directory, members[s], 'Pxy')
         eta = -pxy / rate
-        nu = eta / (6 * phi / math.pi)
+        nu = eta / box['number_density']
         psi = Replicates(Table(directory / 'tables' / f'vacf-{s}.tsv'), 'shear_strain')
         at1, at3 = psi.at(1.0), psi.at(3.0)
         if any(a == 0 for a in at1):
@@ -119,8 +120,8 @@ def sheared_rows(directory, summary, sheared):
             'set': s, 'phi': phi, 'N': n, 'replicas': run['replicas'], 'blocks': len(ratio) - 1,
             'T_over_shear2': temperature / rate ** 2, 'D': run['D'],
             'Pxy_over_shear2': pxy / rate ** 2, 'Pxy_over_shear2_err': pxy_err / rate ** 2,
-            'L': box_length(phi, n), 'L_over_c': sound_crossing_time(phi, n, temperature) * rate,
-            't_nu': transverse_mode_time(phi, n, nu, run['D']) * rate,
+            'L': box['box_length'], 'L_over_c': sound_crossing_time(box, temperature) * rate,
+            't_nu': transverse_mode_time(box, nu, run['D']) * rate,
             'psi_1': p1, 'psi_1_err': p1_err, 'psi_3': p3, 'psi_3_err': p3_err,
             'ratio': r, 'ratio_err': r_err, 'ratio_lo': lo, 'ratio_hi': hi,
             'alpha_1_3': a, 'alpha_1_3_err': a_err})
@@ -165,15 +166,16 @@ def verdicts(rows):
 
 def elastic_rows(directory, summary, elastic):
     rows = []
+    members, parameters = set_members(directory), run_parameters(directory)
     for s in elastic:
-        run = summary[s]
+        run, box = summary[s], parameters[members[s][0]]
         phi, n, temperature = run['phi'], int(run['N']), run['T']
-        nu = enskog_kinematic_viscosity(phi, temperature)
+        nu = enskog_kinematic_viscosity(box, temperature)
         d = run['D']
         fit = Table(directory / 'tables' / f'fit-tail-{s}.tsv').records()[0]
         vacf = Table(directory / 'tables' / f'vacf-{s}.tsv')
         psi = Replicates(vacf, 't')
-        density = 6 * phi / math.pi
+        density = box['number_density']
 
         def mode_coupling(t):
             return 2 / (3 * density) * (4 * math.pi * (d + nu) * t) ** -1.5
@@ -186,11 +188,11 @@ def elastic_rows(directory, summary, elastic):
             raise SystemExit(f'tables/vacf-{s}.tsv: no lag with an error inside the fit window {fit["t_min"]} .. {fit["t_max"]}')
         factor = [sum(w * m * c[k] for w, m, k in zip(weights, shape, inside)) / norm for c in psi.columns]
         k_value, k_err = jackknife(factor)
-        rule_to = min(sound_crossing_time(phi, n, temperature), transverse_mode_time(phi, n, nu, d))
+        rule_to = min(sound_crossing_time(box, temperature), transverse_mode_time(box, nu, d))
         rows.append({
             'set': s, 'phi': phi, 'N': n, 'replicas': run['replicas'], 'D': d, 'nu_enskog': nu,
-            'mean_free_time': run['mean_free_time'], 'L_over_c': sound_crossing_time(phi, n, temperature),
-            't_nu': transverse_mode_time(phi, n, nu, d),
+            'mean_free_time': run['mean_free_time'], 'L_over_c': sound_crossing_time(box, temperature),
+            't_nu': transverse_mode_time(box, nu, d),
             'window_from': fit['t_min'], 'window_to': fit['t_max'],
             'rule_from': 15 * run['mean_free_time'], 'rule_to': rule_to,
             'alpha': fit['alpha'], 'alpha_err': fit['alpha_err'], 'alpha_lo': fit['alpha_lo'], 'alpha_hi': fit['alpha_hi'],

@@ -2,10 +2,9 @@
 """The tails preset's results (study/tails.py's tables), shown in the paper's report: the section
 "Does the fast decay survive large N?", the claim it judges and P_xy / shear_rate^2 against N."""
 import math
-import tomllib
 from pathlib import Path
 
-from tables import Table, make_list, markdown_table, number, set_members, with_error
+from tables import Table, make_list, markdown_table, number, run_parameters, set_members, with_error
 from tails import AGREE_SIGMAS, ALPHA_TOLERANCE, AMPLITUDE_TOLERANCE, BELOW_SIGMAS, sigmas
 
 
@@ -25,10 +24,10 @@ class Tails:
         self.members = set_members(self.dir)
         timing = {r['run']: r for r in Table(tables / 'timing.tsv').records()}
         self.cpu_seconds = sum(timing[r]['wall_s'] for runs in self.members.values() for r in runs)
-        self.configs = {s: tomllib.loads((self.dir / 'configs' / f'{runs[0]}.toml').read_text())
-                        for s, runs in self.members.items()}
-        self.collisions = sum((c['run']['equilibration'] + c['run']['production']) * c['system']['particles']
-                              * len(self.members[s]) for s, c in self.configs.items())
+        every = run_parameters(self.dir)
+        self.parameters = {s: every[runs[0]] for s, runs in self.members.items()}
+        self.collisions = sum((c['equilibration'] + c['production']) * c['N'] * len(self.members[s])
+                              for s, c in self.parameters.items())
 
     def figure(self, name):
         return f'../{self.dir.name}/figures/{name}.pdf'
@@ -44,8 +43,8 @@ class Tails:
         return sorted(f for f in make_list(self.dir, 'PRESET_FIGURES') if f.startswith(prefix))
 
     def length(self, s):
-        c = self.configs[s]
-        return (f"{len(self.members[s])} x ({number(c['run']['equilibration'])} + {number(c['run']['production'])})")
+        c = self.parameters[s]
+        return f"{len(self.members[s])} x ({number(c['equilibration'])} + {number(c['production'])})"
 
     def ratio_table(self):
         rows = [[f"{r['phi']:.2f}", str(int(r['N'])), self.length(r['set']), with_error(r['psi_1'], r['psi_1_err']),
@@ -109,7 +108,7 @@ class Tails:
     def section(self):
         psi_figures = self.figures('tails_psi_')
         seeds = ' or '.join(sorted({str(len(m)) for m in self.members.values()}))
-        blocks = ' or '.join(sorted({str(c['run']['blocks']) for c in self.configs.values()}))
+        blocks = ' or '.join(sorted({str(c['blocks']) for c in self.parameters.values()}))
         parts = [
             f'The `{self.dir.name}` preset: {len(self.sheared)} sheared state points ($e$ = 0.9, $\\dot\\gamma$ = 1) '
             f'and {len(self.elastic)} elastic ones at rest, each {seeds} seeds from a compressed fluid, '

@@ -9,11 +9,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "blocks.hpp"
 #include "crystallisation.hpp"
 #include "delaunay.hpp"
 #include "fit.hpp"
+#include "hard_spheres.hpp"
 #include "order.hpp"
 #include "summary_table.hpp"
 
@@ -701,4 +703,28 @@ TEST(Summary, ProfileDeviationSeesAPlugAndNotTheLinearShearProfile) {
     }
     EXPECT_NEAR(analysis::profile_deviation(positions, linear, 10.0, 2.0), 0.0, 1e-12);
     EXPECT_NEAR(analysis::profile_deviation(positions, plug, 10.0, 2.0), std::sqrt(expected), 1e-12);
+}
+
+// The shared hard-sphere formulas (common/hard_spheres.hpp) at their known limits and against
+// numerical derivatives of their own definitions.
+TEST(HardSpheres, SoundSpeedIsTheDerivativeOfTheCarnahanStarlingPressure) {
+    // An ideal gas: c² = (5/3) T.
+    EXPECT_NEAR(common::sound_speed_at_unit_temperature(1e-9), std::sqrt(5.0 / 3.0), 1e-8);
+    // c² − (2/3) Z² = d(φZ)/dφ, checked by a central difference of φ Z(φ).
+    for (const double phi : {0.1, 0.3, 0.5, 0.59}) {
+        const double h = 1e-5;
+        const double numeric = ((phi + h) * common::carnahan_starling_z(phi + h) - (phi - h) * common::carnahan_starling_z(phi - h)) / (2 * h);
+        const double c = common::sound_speed_at_unit_temperature(phi), z = common::carnahan_starling_z(phi);
+        EXPECT_NEAR(c * c - 2.0 / 3.0 * z * z, numeric, 1e-7 * numeric) << "phi " << phi;
+    }
+}
+
+TEST(HardSpheres, EnskogViscosityHasItsDiluteLimitAndItsDenseFactor) {
+    const double eta0 = 1.016 * 5.0 / 16.0 / std::sqrt(std::numbers::pi);
+    // Dilute: η = ν ρ → η₀ (1/g → 1, the other terms → 0).
+    const double phi = 1e-7;
+    EXPECT_NEAR(common::enskog_kinematic_viscosity_at_unit_temperature(phi) * common::number_density(phi), eta0, 1e-5 * eta0);
+    // φ = 0.5: g(1) = 0.75 / 0.125 = 6, 4φ = 2, so η/η₀ = 1/6 + 1.6 + 0.7614 · 4 · 6.
+    EXPECT_NEAR(common::enskog_kinematic_viscosity_at_unit_temperature(0.5) * common::number_density(0.5) / eta0,
+                1.0 / 6.0 + 1.6 + 0.7614 * 24.0, 1e-12);
 }

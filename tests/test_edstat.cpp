@@ -297,6 +297,57 @@ TEST_F(Edstat, SummaryTellsFluidFromCrystalAndMatchesCarnahanStarling) {
     EXPECT_EQ(t.at(0, "overlaps"), 0.0);
 }
 
+// The parameters table restates each run's stored config (text and numbers) and its box, and gives
+// the hard-sphere values of its state point from the same formulas as the engine (common/).
+TEST_F(Edstat, ParametersRestateTheStoredConfigAndTheBoxOfEachRun) {
+    const fs::path table = dir_ / "parameters.tsv";
+    ASSERT_EQ(run_status(edstat("summary --parameters " + quoted(dir_ / "a.h5") + " " + quoted(dir_ / "quiet.h5") + " " +
+                                quoted(dir_ / "hot.h5") + " -o " + quoted(table))),
+              0);
+    std::ifstream in(table);
+    std::string line;
+    std::vector<std::string> names;
+    std::vector<std::vector<std::string>> rows;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::vector<std::string> fields;
+        std::stringstream split(line);
+        for (std::string field; std::getline(split, field, '\t');) fields.push_back(field);
+        if (names.empty()) names = fields;
+        else rows.push_back(fields);
+    }
+    ASSERT_EQ(rows.size(), 3u);
+    auto at = [&](std::size_t row, const std::string& column) {
+        const auto k = std::find(names.begin(), names.end(), column);
+        if (k == names.end()) throw std::runtime_error("no column " + column);
+        return rows.at(row).at(static_cast<std::size_t>(k - names.begin()));
+    };
+    auto number = [&](std::size_t row, const std::string& column) { return std::stod(at(row, column)); };
+    EXPECT_EQ(at(0, "run"), "a");
+    EXPECT_EQ(at(0, "start"), "fcc");
+    EXPECT_EQ(at(0, "correlator"), "multitau");
+    EXPECT_EQ(at(1, "correlator"), "off");
+    EXPECT_EQ(number(0, "N"), 108.0);
+    EXPECT_EQ(number(0, "phi"), 0.3);
+    EXPECT_EQ(number(0, "seed"), 1.0);
+    EXPECT_EQ(number(0, "production"), 3000.0);
+    EXPECT_EQ(number(0, "equilibration"), 100.0);
+    EXPECT_EQ(number(0, "blocks"), 20.0);
+    EXPECT_EQ(number(0, "interval"), 0.025);
+    EXPECT_EQ(number(2, "T0"), 2.0);
+    // The box edge is the run file's own, which holds N spheres at phi.
+    const double box = number(0, "box_length");
+    EXPECT_NEAR(108.0 * std::numbers::pi / (6.0 * box * box * box), 0.3, 1e-14);
+    EXPECT_NEAR(number(0, "number_density"), 6.0 * 0.3 / std::numbers::pi, 1e-15);
+    // Carnahan-Starling at phi = 0.3: Z = 1.657 / 0.343 = 4.8309..., g(1) = 0.85 / 0.343.
+    EXPECT_NEAR(number(0, "Z_CS"), (1 + 0.3 + 0.09 - 0.027) / 0.343, 1e-12);
+    EXPECT_NEAR(number(0, "g_CS"), 0.85 / 0.343, 1e-12);
+    // Enskog's mean free time at T0 scales as 1/sqrt(T0); the T = 1 columns do not depend on T0.
+    EXPECT_NEAR(number(0, "mean_free_time_enskog_T0") / number(2, "mean_free_time_enskog_T0"), std::sqrt(2.0), 1e-12);
+    EXPECT_EQ(at(0, "sound_speed_T1"), at(2, "sound_speed_T1"));
+    EXPECT_EQ(at(0, "nu_enskog_T1"), at(2, "nu_enskog_T1"));
+}
+
 TEST_F(Edstat, FitsTheVacfAndRefusesUnknownColumnsAndEmptyWindows) {
     const fs::path vacf = dir_ / "fit_input.tsv", fit = dir_ / "fit.tsv";
     ASSERT_EQ(run_status(edstat("vacf " + (dir_ / "a.h5").string() + " -o " + vacf.string())), 0);

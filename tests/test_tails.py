@@ -58,17 +58,23 @@ def power_law_blocks(xs, amplitude, alpha, noise, rng):
     return [[amplitude * x ** -alpha * (1 + noise * rng.gauss(0, 1)) for _ in range(BLOCKS)] for x in xs]
 
 
+# A parameters row (edstat summary --parameters) as the box times read it: phi = 0.2 and N = 4000, its
+# values from common/hard_spheres.hpp at T = 1 (the formulas are tested there, in analysis_tests).
+PARAMETERS_020 = {'box_length': 21.878096788957755, 'number_density': 0.3819718634205488,
+                  'sound_speed_T1': 2.9276207988171326, 'nu_enskog_T1': 0.9686235558717896}
+
+
 class Formulas(unittest.TestCase):
-    def test_dilute_limits(self):
-        # An ideal gas: c^2 = (5/3) T, so L / c = L / sqrt(5/3); Enskog's eta -> eta_0 (1/g -> 1).
-        phi, n = 1e-6, 1000
-        self.assertAlmostEqual(hard_spheres.sound_crossing_time(phi, n) * math.sqrt(5 / 3),
-                               hard_spheres.box_length(phi, n), delta=1e-3 * hard_spheres.box_length(phi, n))
-        eta0 = 1.016 * 5 / 16 / math.sqrt(math.pi)
-        self.assertAlmostEqual(hard_spheres.enskog_kinematic_viscosity(phi) * 6 * phi / math.pi, eta0, delta=1e-5)
+    def test_box_times_scale_with_temperature_and_size(self):
+        p = PARAMETERS_020
+        # Sound crosses the box in L / c, and c grows as sqrt(T).
+        self.assertAlmostEqual(hard_spheres.sound_crossing_time(p), p['box_length'] / p['sound_speed_T1'], places=12)
+        self.assertAlmostEqual(hard_spheres.sound_crossing_time(p, 4.0), hard_spheres.sound_crossing_time(p) / 2, places=12)
+        self.assertAlmostEqual(hard_spheres.enskog_kinematic_viscosity(p, 4.0), 2 * p['nu_enskog_T1'], places=12)
         # t_nu scales as L^2.
-        self.assertAlmostEqual(hard_spheres.transverse_mode_time(0.5, 4000, 1.0, 0.1) /
-                               hard_spheres.transverse_mode_time(0.5, 500, 1.0, 0.1), 4.0, places=9)
+        bigger = dict(p, box_length=2 * p['box_length'])
+        self.assertAlmostEqual(hard_spheres.transverse_mode_time(bigger, 1.0, 0.1) /
+                               hard_spheres.transverse_mode_time(p, 1.0, 0.1), 4.0, places=9)
 
     def test_student_t(self):
         for dof, quantile in ((5, 2.5706), (9, 2.2622), (19, 2.0930), (49, 2.0096)):
@@ -127,11 +133,19 @@ class Tables(unittest.TestCase):
                              -4.0 + 0.1 * k if sheared else 0.0, 0.05 if sheared else 0.375, 0.02 if sheared else 0.21])
         (self.dir / 'tables' / 'summary.tsv').write_text(
             '\t'.join(names) + '\n' + ''.join('\t'.join(str(v) for v in r) + '\n' for r in rows))
+        # The parameters: the box of N spheres at phi, the phi = 0.2 values of PARAMETERS_020 (the
+        # sheared sets' number density is all tails.py reads of theirs).
+        keys = ['run', 'N', 'seed', 'blocks'] + list(PARAMETERS_020)
+        # A box a part in 10^12 off (N pi / 6 phi)^(1/3), as a file start's can be: the run's own must be used.
+        params = [[r[0], r[2], r[3], BLOCKS, (r[2] * math.pi / (6 * r[1])) ** (1 / 3) * (1 + 2 ** -40), 6 * r[1] / math.pi,
+                   PARAMETERS_020['sound_speed_T1'], PARAMETERS_020['nu_enskog_T1']] for r in rows]
+        (self.dir / 'tables' / 'parameters.tsv').write_text(
+            '\t'.join(keys) + '\n' + ''.join('\t'.join(str(v) for v in r) + '\n' for r in params))
         for s, alpha in self.ALPHA.items():
             (self.dir / 'tables' / f'vacf-{s}.tsv').write_text(
                 vacf_text('shear_strain', xs, power_law_blocks(xs, 0.01, alpha, 0.0, rng)))
         # The elastic set: psi = 0.75 psi_MC with 1 % noise per block.
-        nu = hard_spheres.enskog_kinematic_viscosity(0.2)
+        nu = hard_spheres.enskog_kinematic_viscosity(PARAMETERS_020)
         mc = [2 / (3 * 6 * 0.2 / math.pi) * (4 * math.pi * (0.375 + nu) * x) ** -1.5 for x in xs]
         blocks = [[0.75 * m * (1 + 0.01 * rng.gauss(0, 1)) for _ in range(BLOCKS)] for m in mc]
         (self.dir / 'tables' / 'vacf-elastic-b.tsv').write_text(vacf_text('t', xs, blocks))
@@ -153,6 +167,8 @@ class Tables(unittest.TestCase):
             self.assertLess(rows[s]['ratio_err'], 1e-12)  # noise-free blocks
             self.assertAlmostEqual(rows[s]['Pxy_over_shear2'], -3.85, places=12)
             self.assertAlmostEqual(rows[s]['Pxy_over_shear2_err'], 0.05, places=12)  # (0.1 / sqrt 2) / sqrt 2
+            box = Table(self.dir / 'tables' / 'parameters.tsv').records()
+            self.assertEqual(rows[s]['L'], next(p['box_length'] for p in box if p['run'] == s + '-r1'))
 
     def test_verdict_rows(self):
         verdict = Table(self.dir / 'tables' / 'tails-verdict.tsv').records()
