@@ -227,8 +227,8 @@ def main():
         f'psi under shear against N, one row per sheared set; {source}',
         'ratio = psi(strain 3) / (psi(strain 1) 3^-1.5), psi a power law between lags (linear in ln(strain) where not positive);'
         ' _err delete-one-block jackknife, _lo .. _hi 95 % (Student t); alpha_1_3 = 1.5 - ln(ratio) / ln 3',
-        'L_over_c and t_nu = L^2 / (4 pi^2 (nu + D)) in strain, nu = -Pxy / (shear_rate rho); Pxy_over_shear2_err the '
-        'standard error over the seeds'], rows)
+        'L_over_c and t_nu = L^2 / (4 pi^2 (nu + D)) in strain, nu = -Pxy / (shear_rate rho); L, rho and c (at the '
+        'measured T) from the parameters table; Pxy_over_shear2_err the standard error over the seeds'], rows)
     write(tables / 'tails-verdict.tsv', [
         f'the verdict per packing fraction; {source}',
         f'faster than t^-3/2 in the large-N limit: at the largest N the ratio is >= {BELOW_SIGMAS} sigma below 1 and the '
@@ -236,7 +236,8 @@ def main():
     write(tables / 'tails-elastic.tsv', [
         f'the elastic baseline, one row per set; {source} and the fit-tail tables',
         'alpha from edstat fit on the preset window (window_from .. window_to); rule_from .. rule_to = [15 mean free '
-        'times, min(L/c, t_nu)] from the measured mean free time and D, nu_enskog Enskog',
+        'times, min(L/c, t_nu)] from the measured mean free time and D, nu_enskog Enskog; L, rho, c and nu (at the '
+        'measured T) from the parameters table',
         'amplitude_ratio: least-squares k in psi = k (2/(3n)) [4 pi (D + nu) t]^-1.5 over the window, weights 1/psi_err^2, '
         f'jackknife error; passes: |alpha - 1.5| <= {ALPHA_TOLERANCE:.2f} and |k - 1| <= {AMPLITUDE_TOLERANCE:.2f}'],
         baseline)
