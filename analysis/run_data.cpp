@@ -151,30 +151,36 @@ RunTotals read_totals(hid_t file, const StatePoint& state, const std::string& pa
     return t;
 }
 
+// Opens the run file and fills a `Result` (whose path it sets) by read(file, result); an HDF5
+// failure on the way is an InputError naming the file.
+template <typename Result, typename Read>
+Result read_run_file(const std::string& path, Read read) {
+    const h5::Handle file = open_run_file(path);
+    Result out;
+    out.path = path;
+    try {
+        read(static_cast<hid_t>(file), out);
+    } catch (const h5::Error& e) {
+        throw InputError(path + ": " + e.what());
+    }
+    return out;
+}
+
 }  // namespace
 
 RunData read_run(const std::string& path, bool need_vacf, bool need_msd) {
-    const h5::Handle file = open_run_file(path);
-    RunData run;
-    run.path = path;
-    try {
+    return read_run_file<RunData>(path, [&](hid_t file, RunData& run) {
         run.state = read_state_point(file, path);
         run.temperature = read_scalar(file, "/results/production/temperature", path);
         run.config_sha256 = h5::read_string(file, "/parameters/config_sha256");
         if (need_vacf) run.vacf = read_correlations(file, "vacf", 9, path);
         if (need_msd || h5::exists(file, "/results/msd")) run.msd = read_correlations(file, "msd", 3, path);
         run.totals = read_totals(file, run.state, path);
-    } catch (const h5::Error& e) {
-        throw InputError(path + ": " + e.what());
-    }
-    return run;
+    });
 }
 
 RunParameters read_parameters(const std::string& path) {
-    const h5::Handle file = open_run_file(path);
-    RunParameters run;
-    run.path = path;
-    try {
+    return read_run_file<RunParameters>(path, [&](hid_t file, RunParameters& run) {
         const std::string config = h5::read_string(file, "/parameters/config");
         run.state = parse_state_point(config, path);
         run.protocol = parse_run_protocol(config, path);
@@ -182,17 +188,11 @@ RunParameters read_parameters(const std::string& path) {
         if (edges.size() < 9 || !(edges[0] > 0.0))
             throw InputError(path + ": /particles/all/box/edges/value holds no positive box edge");
         run.box_length = edges[0];
-    } catch (const h5::Error& e) {
-        throw InputError(path + ": " + e.what());
-    }
-    return run;
+    });
 }
 
 Frames read_frames(const std::string& path) {
-    const h5::Handle file = open_run_file(path);
-    Frames frames;
-    frames.path = path;
-    try {
+    return read_run_file<Frames>(path, [&](hid_t file, Frames& frames) {
         frames.state = read_state_point(file, path);
         std::vector<hsize_t> dims;
         const auto positions = read_frame_series(file, "/particles/all/position/value", frames.state, path, dims);
@@ -207,10 +207,7 @@ Frames read_frames(const std::string& path) {
         if (frames.steps.size() != dims[0] || frames.times.size() != dims[0])
             throw InputError(path + ": /particles/all/position/step or time does not match the frames");
         frames.box_length = edges[0];
-    } catch (const h5::Error& e) {
-        throw InputError(path + ": " + e.what());
-    }
-    return frames;
+    });
 }
 
 }  // namespace analysis
