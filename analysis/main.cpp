@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "correlation_tables.hpp"
@@ -19,6 +20,7 @@
 #include "output_file.hpp"
 #include "parameters_table.hpp"
 #include "summary_table.hpp"
+#include "track_analysis.hpp"
 #include "table_reader.hpp"
 #include "tools_version.hpp"
 
@@ -36,6 +38,7 @@ struct Options {
     bool fit_abs = false;
     analysis::FitWindowOptions window;
     analysis::PoolOptions pool;
+    analysis::TrackOptions track;
     std::string jackknife = "blocks";
 };
 
@@ -66,6 +69,36 @@ void add_run_commands(CLI::App& app, Options& o) {
     app.get_subcommand("summary")->add_flag("--parameters", o.parameters,
                                             "the parameters table instead: each run's config, box edge and the "
                                             "hard-sphere values of its state point (Carnahan-Starling, Enskog, sound speed)");
+}
+
+void add_track_command(CLI::App& app, Options& o) {
+    CLI::App* track = app.add_subcommand("track", "the experiment's analysis of tracked-particle tables (CSV or HDF5, "
+                                                  "frame,particle,t,x,y,z[,vx,vy,vz]): per-layer psi and MSD, profiles");
+    track->add_option("tables", o.inputs, "track tables (analysis/README.md, \"Track tables\")")->required();
+    track->add_option("-o,--output", o.output, "the folder to write (it must not exist)")->required();
+    track->add_option("--wall", o.track.wall, "y of the rough wall's plane (d)");
+    track->add_option("--direction", o.track.direction, "+1: the flow lies at y > wall; -1: at y < wall")
+        ->check(CLI::IsMember({-1, 1}));
+    track->add_option("--layers", o.track.layers, "layers from the wall (default 5)")->check(CLI::Range(1, 1000));
+    track->add_option("--layer-width", o.track.layer_width, "d (default 1)")->check(CLI::PositiveNumber);
+    track->add_option("--travel", o.track.travel, "the mean-flow travel that sets a layer's velocity interval (default 0.1 d)")
+        ->check(CLI::PositiveNumber);
+    track->add_option("--max-lag", o.track.max_lag, "the longest lag of psi and the MSD, in frames (default 200)")
+        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
+    track->add_option("--blocks", o.track.blocks, "blocks of frames for the jackknife (default 10)")->check(CLI::Range(2, 1000));
+}
+
+void run_track(const Options& o) {
+    std::vector<analysis::TrackTable> tables;
+    for (const std::string& path : o.inputs) tables.push_back(analysis::read_track_table(path));
+    const analysis::TrackTables t = analysis::track_tables(tables, o.track, o.command);
+    std::vector<std::pair<std::string, analysis::Table>> named = {
+        {"profile.tsv", t.profile}, {"density.tsv", t.density}, {"layers.tsv", t.layers}};
+    for (std::size_t k = 0; k < t.psi.size(); ++k) {
+        named.emplace_back("psi-layer-" + std::to_string(k) + ".tsv", t.psi[k]);
+        named.emplace_back("msd-layer-" + std::to_string(k) + ".tsv", t.msd[k]);
+    }
+    analysis::write_table_folder(o.output, named);
 }
 
 void add_fit_command(CLI::App& app, Options& o) {
@@ -175,6 +208,7 @@ int main(int argc, char** argv) {
     Options o;
     add_run_commands(app, o);
     add_fit_command(app, o);
+    add_track_command(app, o);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -184,14 +218,17 @@ int main(int argc, char** argv) {
     o.command = "edstat";
     for (int k = 1; k < argc; ++k) o.command += std::string(" ") + argv[k];
     o.gr_given = app.got_subcommand("q6") && app.get_subcommand("q6")->get_option("--gr")->count() > 0;
-    const bool fit = app.got_subcommand("fit");
+    const bool fit = app.got_subcommand("fit"), track = app.got_subcommand("track");
     const std::vector<std::string> inputs = fit ? std::vector<std::string>{o.fit_input} : o.inputs;
     try {
         const std::vector<std::string> outputs = outputs_of(o);
+        if (track && (o.output == "-" || std::filesystem::exists(std::filesystem::symlink_status(o.output))))
+            throw common::BadPath(o.output + ": exists (or is '-'); edstat track writes a new folder: remove it or name another");
         check_outputs(outputs, inputs);
-        analysis::check_input_files(inputs, fit ? "table" : "run file");
+        analysis::check_input_files(inputs, fit ? "table" : track ? "track table" : "run file");
         const auto locks = lock_outputs(outputs);
         if (fit) run_fit(o);
+        else if (track) run_track(o);
         else if (app.got_subcommand("q6")) run_q6(o);
         else run_reduction(o, app.got_subcommand("vacf"), app.got_subcommand("msd"));
     } catch (const analysis::InputError& e) {

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
 #include "output_file.hpp"
 
@@ -55,5 +56,23 @@ std::string table_text(const Table& table) {
 }
 
 void write_table(const std::string& path, const Table& table) { common::write_file_atomically(path, table_text(table)); }
+
+void write_table_folder(const std::string& folder, const std::vector<std::pair<std::string, Table>>& tables) {
+    namespace fs = std::filesystem;
+    const fs::path partial = common::partial_path(folder);
+    std::error_code error;
+    try {
+        fs::remove_all(partial);
+        fs::create_directory(partial);
+        for (const auto& [name, table] : tables) write_table((partial / name).string(), table);
+        fs::rename(partial, folder);
+    } catch (const fs::filesystem_error& e) {
+        fs::remove_all(partial, error);
+        throw common::WriteFailed(folder + ": " + e.what());
+    } catch (const common::WriteFailed&) {
+        fs::remove_all(partial, error);
+        throw;
+    }
+}
 
 }  // namespace analysis

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace analysis {
@@ -31,5 +32,11 @@ std::string table_text(const Table& table);
 // `path` is "-". Throws common::WriteFailed, leaving nothing behind. The caller checks the path and
 // holds its lock.
 void write_table(const std::string& path, const Table& table);
+
+// Writes several tables (file name, table) as one new folder, all or nothing: they are written into
+// FOLDER.partial (a stale one, left by a killed writer under the caller's lock, is replaced), which
+// is then renamed to `folder`. The caller checks that `folder` does not exist and holds its lock.
+// Throws common::WriteFailed, leaving nothing behind.
+void write_table_folder(const std::string& folder, const std::vector<std::pair<std::string, Table>>& tables);
 
 }  // namespace analysis
