@@ -6,7 +6,7 @@ add_library(brute_force_oracle STATIC oracle.cpp)
 target_link_libraries(brute_force_oracle PUBLIC engine)
 
 # Fast unit tests of kernels, calendar, config and helpers.
-add_executable(unit_tests test_kernels.cpp test_calendar.cpp test_config.cpp test_common.cpp test_lees_edwards.cpp
+add_executable(unit_tests test_kernels.cpp test_wall_kernels.cpp test_calendar.cpp test_config.cpp test_common.cpp test_lees_edwards.cpp
   test_correlator.cpp test_huge_pages.cpp)
 target_link_libraries(unit_tests PRIVATE engine brute_force_oracle GTest::gtest_main)
 gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
