@@ -96,24 +96,29 @@ TrackTable read_hdf5(const std::string& path) {
     table.path = path;
     try {
         const h5::Handle file = h5::open_file(path);
+        // An edsim run file holds its virtual camera's table in /results/camera; another file at its root.
+        const std::string group = h5::exists(file, "/results/camera/frame") ? "/results/camera/" : "/";
+        if (group == "/" && h5::exists(file, "/h5md"))
+            throw InputError(path + ": an edsim run file without a camera (no /results/camera): run it with [sample] "
+                             "camera_frames > 0");
         std::vector<std::string> names;
         for (const char* name : required_columns)
-            if (h5::exists(file, std::string("/") + name)) names.emplace_back(name);
+            if (h5::exists(file, group + name)) names.emplace_back(name);
         for (const char* name : velocity_columns)
-            if (h5::exists(file, std::string("/") + name)) names.emplace_back(name);
+            if (h5::exists(file, group + name)) names.emplace_back(name);
         check_columns(names, path, table.has_velocity);
-        table.frame = h5::read_int64s(file, "/frame");
-        table.particle = h5::read_int64s(file, "/particle");
+        table.frame = h5::read_int64s(file, group + "frame");
+        table.particle = h5::read_int64s(file, group + "particle");
         std::vector<double>* columns[] = {&table.t, &table.x, &table.y, &table.z, &table.vx, &table.vy, &table.vz};
         const char* column_names[] = {"t", "x", "y", "z", "vx", "vy", "vz"};
         for (std::size_t c = 0; c < (table.has_velocity ? 7u : 4u); ++c) {
-            *columns[c] = h5::read_doubles(file, std::string("/") + column_names[c]);
+            *columns[c] = h5::read_doubles(file, group + column_names[c]);
             if (columns[c]->size() != table.frame.size())
-                throw InputError(path + ": /" + column_names[c] + " holds " + std::to_string(columns[c]->size()) +
+                throw InputError(path + ": " + group + column_names[c] + " holds " + std::to_string(columns[c]->size()) +
                                  " values, /frame " + std::to_string(table.frame.size()));
         }
         if (table.particle.size() != table.frame.size())
-            throw InputError(path + ": /particle holds " + std::to_string(table.particle.size()) + " values, /frame " +
+            throw InputError(path + ": " + group + "particle holds " + std::to_string(table.particle.size()) + " values, frame " +
                              std::to_string(table.frame.size()));
     } catch (const h5::Error& e) {
         throw InputError(path + ": " + e.what());

@@ -11,8 +11,9 @@ namespace edmd {
 namespace {
 
 constexpr char magic[8] = {'E', 'D', 'S', 'I', 'M', 'C', 'K', 'P'};
-constexpr std::uint32_t format_version = 4;  // 2: the engine version in the header; 3: cell capacity;
-                                              // 4: the collision rule, box and shear rate apart
+constexpr std::uint32_t format_version = 5;  // 2: the engine version in the header; 3: cell capacity;
+                                              // 4: the collision rule, box and shear rate apart;
+                                              // 5: the virtual camera's frames
 
 }  // namespace
 

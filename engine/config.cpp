@@ -31,6 +31,7 @@ struct KeySpec {
     std::vector<std::string> choices;  // allowed values for text keys
     const char* free_text = nullptr;   // a text key without choices: what it may hold, for `edsim keys`
     bool file_start_only = false;      // a key of start = "file", refused and left out of the text otherwise
+    bool camera_only = false;          // a key of the virtual camera, left out of the text while camera_frames = 0
 };
 
 constexpr double inf = std::numeric_limits<double>::infinity();
@@ -91,6 +92,12 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::multitau_points, 4, 1024, false, false, {}},
         {"sample", "multitau_averaging", "1", "m: level l correlates lags j m^l (positions decimated, velocities averaged over m^l samples)",
          &RunConfig::multitau_averaging, 2, 16, false, false, {}},
+        {"sample", "camera_frames", "1", "the virtual camera: frames of every sphere's continuous (unwrapped) centre and true velocity, camera_interval apart from the start of production, stored as a track table in the run file (/results/camera); 0 = off; at most 2 GiB of frames",
+         &RunConfig::camera_frames, 0, 1e9, false, false, {}, nullptr, false, true},
+        {"sample", "camera_interval", "tau", "camera_frames > 0: the time between camera frames",
+         &RunConfig::camera_interval, 0, inf, true, true, {}, nullptr, false, true},
+        {"sample", "camera_noise", "d", "camera_frames > 0: the standard deviation of the Gaussian noise on each coordinate of a camera frame's centres (a tracking experiment's accuracy, d/20 in the paper's); the true velocities stay exact",
+         &RunConfig::camera_noise, 0, 0.5, false, false, {}, nullptr, false, true},
     };
     return table;
 }
@@ -342,6 +349,14 @@ void validate(const RunConfig& config, const std::string& source) {
         fail(source, "[sample] multitau_points = " + std::to_string(config.multitau_points) +
                          " must be a multiple of multitau_averaging = " + std::to_string(config.multitau_averaging) +
                          ", at least twice it");
+    // The camera's frames stay in memory (and in checkpoints) until the run file is written.
+    constexpr double most_camera_bytes = 2.0 * (1 << 30);
+    const double camera_bytes = static_cast<double>(config.camera_frames) * static_cast<double>(config.particles) * 48.0;
+    if (camera_bytes > most_camera_bytes)
+        fail(source, "[sample] camera_frames = " + std::to_string(config.camera_frames) + " of " +
+                         std::to_string(config.particles) + " spheres is " + format_real(camera_bytes / (1 << 30)) +
+                         " GiB; at most 2 GiB: camera_frames <= " +
+                         std::to_string(static_cast<std::int64_t>(most_camera_bytes / (48.0 * static_cast<double>(config.particles)))));
     if (config.production_collisions() < config.blocks)
         fail(source, "[run] blocks = " + std::to_string(config.blocks) +
                          " is more than the production phase has collisions (" +
@@ -418,6 +433,10 @@ StatedConfig read_config_keys(const std::string& toml_text, const std::string& s
         }
     }
     for (const KeySpec* spec : stated) out.stated.push_back(spec->name);
+    if (config.camera_frames == 0)
+        for (const KeySpec* spec : stated)
+            if (spec->camera_only && std::string(spec->name) != "camera_frames")
+                fail(source, key_name(*spec) + " is read only with [sample] camera_frames > 0 (the camera is off)");
     if (config.start != "file")
         for (const KeySpec* spec : stated)
             if (spec->file_start_only)
@@ -431,6 +450,7 @@ std::string config_text(const RunConfig& config) {
     std::string section;
     for (const auto& spec : specs()) {
         if (spec.file_start_only && config.start != "file") continue;
+        if (spec.camera_only && config.camera_frames == 0) continue;  // configs without the camera read as before it
         if (section != spec.section) {
             section = spec.section;
             out += (out.empty() ? "" : "\n") + std::string("[") + section + "]\n";

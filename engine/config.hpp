@@ -44,6 +44,11 @@ struct RunConfig {
     std::int64_t multitau_levels = 20;
     std::int64_t multitau_points = 16;
     std::int64_t multitau_averaging = 2;
+    // The virtual camera: camera_frames frames of every sphere, camera_interval apart from the start
+    // of production (0 frames = off), each centre blurred by Gaussian noise of camera_noise (d).
+    std::int64_t camera_frames = 0;
+    double camera_interval = 0.01;
+    double camera_noise = 0.0;
 
     // Derived quantities, not keys.
     std::string start_file_path;  // start_file as found from the config's folder (set by parse_config)

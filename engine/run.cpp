@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <numbers>
 #include <limits>
 #include <functional>
 #include <optional>
@@ -36,6 +38,23 @@ Snapshot take_snapshot(const Simulation& sim, double t, bool particles) {
 }
 
 namespace {
+
+// The camera's noise on coordinate `axis` of sphere `id` in frame `frame`: a standard normal number
+// drawn from a hash of the four (splitmix64, then Box–Muller), so that it needs no state, a resumed
+// run draws the same numbers, and the dynamics' random numbers are untouched.
+double camera_noise(std::int64_t seed, std::int64_t frame, int id, int axis) {
+    auto mix = [](std::uint64_t z) {
+        z += 0x9e3779b97f4a7c15ULL;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        return z ^ (z >> 31);
+    };
+    const std::uint64_t key = mix(mix(mix(static_cast<std::uint64_t>(seed)) ^ static_cast<std::uint64_t>(frame)) ^
+                                  (static_cast<std::uint64_t>(id) << 2 | static_cast<std::uint64_t>(axis)));
+    const double u1 = (static_cast<double>(key >> 11) + 0.5) / 9007199254740992.0;  // (0, 1)
+    const double u2 = static_cast<double>(mix(key) >> 11) / 9007199254740992.0;    // [0, 1)
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
 
 template <typename Archive, typename Snap>
 void transfer_snapshot(Archive& archive, Snap& s) {
@@ -102,7 +121,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     }
     bool averaging = false;
     double production_started = 0.0;  // seconds() when production began
-    std::array<std::int64_t, 3> observed{};  // observations made of each kind (samples, thermo, frames)
+    std::array<std::int64_t, 4> observed{};  // observations made of each kind (samples, thermo, frames, camera)
 
     // The crystallisation watch at time t >= sim.time() (the spheres extrapolated, the dynamics untouched).
     const double box_length = config.box_length();
@@ -122,6 +141,9 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         transfer_snapshot(archive, run.production_start);
         archive.io(run.thermo);
         transfer_frames(archive, run.frames);
+        archive.io(run.camera.times);
+        archive.io(run.camera.positions);
+        archive.io(run.camera.velocities);
         archive.io(run.solid_fraction);
         archive.io(run.solid_fraction_blocks);
     };
@@ -236,17 +258,37 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         record_solid_fraction(run.solid_fraction, s.time, s.collisions,
                               [&] { return solid_fraction_of(s.positions, box_length, s.offset); });
     };
+    // The virtual camera: what a tracking experiment sees, the continuous trajectories (position +
+    // image · box edges) with its centroid noise, and, which it cannot see, the true velocities.
+    auto record_camera = [&](double t) {
+        const std::int64_t frame = static_cast<std::int64_t>(run.camera.times.size());
+        if (frame >= config.camera_frames) return;
+        run.camera.times.push_back(t);
+        const double L = box_length, shift = sim.unwrapped_offset(t);
+        for (int id = 0; id < n; ++id) {
+            Vec3 r = sim.position_at(id, t);
+            const std::array<std::int32_t, 3> image = sim.image(id);
+            r.x += image[0] * L + image[1] * shift;
+            r.y += image[1] * L;
+            r.z += image[2] * L;
+            if (config.camera_noise > 0.0)
+                for (int axis = 0; axis < 3; ++axis) r[axis] += config.camera_noise * camera_noise(config.seed, frame, id, axis);
+            run.camera.positions.push_back(r);
+            run.camera.velocities.push_back(sim.velocity(id));
+        }
+    };
     struct Observation {
         bool active;
         double interval;
         std::function<void(double)> observe;
     };
-    const Observation observations[3] = {{correlator.has_value(), config.interval, sample},
+    const Observation observations[4] = {{correlator.has_value(), config.interval, sample},
                                          {true, config.thermo_interval, record_thermo},
-                                         {true, config.snapshot_interval, record_frame}};
+                                         {true, config.snapshot_interval, record_frame},
+                                         {config.camera_frames > 0, config.camera_interval, record_camera}};
     while (sim.counters().collisions < target) {
         const double next_event = sim.next_event_time();
-        for (int kind = 0; kind < 3; ++kind) {
+        for (int kind = 0; kind < 4; ++kind) {
             const Observation& o = observations[kind];
             if (!o.active) continue;
             std::int64_t& count = observed[kind];

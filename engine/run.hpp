@@ -36,6 +36,14 @@ struct ThermoRecord {
     Accumulators sums;            // since the start of production, completed up to `time`
 };
 
+// The virtual camera's frames ([sample] camera_frames): every sphere's continuous centre (with
+// the camera's noise) and true lab-frame velocity, frame-major (frame k's spheres, in id order, at
+// [k N, (k + 1) N)).
+struct CameraFrames {
+    std::vector<double> times;
+    std::vector<Vec3> positions, velocities;
+};
+
 struct RunResult {
     RunConfig config;
     Snapshot initial, production_start;  // totals only
@@ -44,6 +52,7 @@ struct RunResult {
     CorrelationSums correlations;  // ψ and MSD sums per block (empty when [sample] correlator = "off")
     std::vector<ThermoRecord> thermo;
     std::vector<Snapshot> frames;  // snapshots every snapshot_interval during production (the run file adds `final`)
+    CameraFrames camera;
     // The crystallisation watch, in time order, one record per instant: the start, the start of
     // production, every snapshot, every block's end, the final state.
     std::vector<SolidFractionRecord> solid_fraction;

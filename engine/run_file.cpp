@@ -221,6 +221,39 @@ void write_parameters(hid_t file, const RunResult& run) {
                      static_cast<double>(run.correlator_bytes) / static_cast<double>(run.config.particles), "B");
 }
 
+// The virtual camera's frames as a track table (analysis/README.md, "Track tables"): one row per
+// frame and sphere, frame-major, the columns as one-dimensional datasets.
+void write_camera(hid_t results, const RunResult& run) {
+    const h5::Handle camera = h5::create_group(results, "camera");
+    h5::set_attribute(camera, "description",
+                      "the virtual camera: every sphere's continuous centre (position + image . box edges) with "
+                      "Gaussian noise of [sample] camera_noise on each coordinate, and its true lab-frame velocity, "
+                      "every camera_interval from the start of production; a track table (frame, particle, t, x, y, z, "
+                      "vx, vy, vz) for edstat track");
+    h5::set_attribute(camera, "noise", run.config.camera_noise);
+    const std::size_t n = static_cast<std::size_t>(run.config.particles), frames = run.camera.times.size();
+    const hsize_t rows = frames * n;
+    std::vector<std::int64_t> frame(rows), particle(rows);
+    std::vector<double> t(rows), columns[6];
+    for (auto& c : columns) c.resize(rows);
+    for (std::size_t k = 0; k < frames; ++k)
+        for (std::size_t id = 0; id < n; ++id) {
+            const std::size_t row = k * n + id;
+            frame[row] = static_cast<std::int64_t>(k);
+            particle[row] = static_cast<std::int64_t>(id);
+            t[row] = run.camera.times[k];
+            for (int a = 0; a < 3; ++a) {
+                columns[a][row] = run.camera.positions[row][a];
+                columns[3 + a][row] = run.camera.velocities[row][a];
+            }
+        }
+    h5::write(camera, "frame", frame, {rows});
+    h5::write(camera, "particle", particle, {rows});
+    h5::write(camera, "t", t, {rows}, "tau");
+    const char* names[6] = {"x", "y", "z", "vx", "vy", "vz"};
+    for (int c = 0; c < 6; ++c) h5::write(camera, names[c], columns[c], {rows}, c < 3 ? "d" : "d/tau");
+}
+
 void write_observables(hid_t file, const RunResult& run) {
     // Not /observables: H5MD readers (MDAnalysis 2.4) take every group there to be a {step, time, value}
     // series aligned with the particle frames, and refuse the file otherwise.
@@ -270,6 +303,7 @@ void write_observables(hid_t file, const RunResult& run) {
 
     if (!run.thermo.empty()) write_thermo(observables, run);
     write_solid_fraction(observables, run);
+    if (!run.camera.times.empty()) write_camera(observables, run);
 
     const h5::Handle conservation = h5::create_group(observables, "conservation");
     h5::set_attribute(conservation, "description", "at the start, the start of production and the end");

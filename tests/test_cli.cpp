@@ -140,7 +140,9 @@ TEST_F(Cli, KilledAndResumedRunWritesTheSameFileAsAnUninterruptedOne) {
     std::string at_rest = checkpointed_run;
     at_rest.replace(at_rest.find("restitution = 0.9\nshear_rate = 1.0"), 34, "restitution = 1.0\nshear_rate = 0.0");
     at_rest.replace(at_rest.find("checkpoint_interval = 100"), 25, "checkpoint_interval = 100\nneighbour_shell = 0.9");
-    for (const std::string& text : {checkpointed_run, at_rest}) {
+    // The virtual camera's frames so far are state too, and its noise must be drawn alike.
+    const std::string filmed = checkpointed_run + "camera_frames = 300\ncamera_interval = 0.05\ncamera_noise = 0.05\n";
+    for (const std::string& text : {checkpointed_run, at_rest, filmed}) {
         SCOPED_TRACE(text);
         const std::string config = write_config("long.toml", text);
         ASSERT_EQ(run("run " + config + " -o " + (dir_ / "whole.h5").string()).status, 0);

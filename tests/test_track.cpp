@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "command.hpp"
 #include "h5file.hpp"
 #include "table_reader.hpp"
 
@@ -55,18 +56,7 @@ std::string csv_of(const std::vector<Row>& rows, double late = 0.0) {
     return out.str();
 }
 
-int run_status(const std::string& command, std::string* err = nullptr) {
-    const std::string err_file = command.substr(0, 0) + (fs::temp_directory_path() / ("track_err_" + std::to_string(getpid()))).string();
-    const int raw = std::system((command + " 2> " + err_file).c_str());
-    if (err) {
-        std::ifstream in(err_file);
-        std::stringstream s;
-        s << in.rdbuf();
-        *err = s.str();
-    }
-    fs::remove(err_file);
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
+using test::run_status;
 
 class Track : public ::testing::Test {
 protected:
