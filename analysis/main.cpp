@@ -86,6 +86,10 @@ void add_track_command(CLI::App& app, Options& o) {
     track->add_option("--max-lag", o.track.max_lag, "the longest lag of psi and the MSD, in frames (default 200)")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
     track->add_option("--blocks", o.track.blocks, "blocks of frames for the jackknife (default 10)")->check(CLI::Range(2, 1000));
+    track->add_option("--box", o.track.box, "x and z periodic of this length (d): adds each layer's planar q6 in the "
+                                            "vorticity plane (default 0: none)")->check(CLI::NonNegativeNumber);
+    track->add_option("--q6-every", o.track.q6_every, "with --box: q6 from every k-th frame (default 10)")
+        ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
 }
 
 void run_track(const Options& o) {

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "input_error.hpp"
+#include "order.hpp"
 
 namespace analysis {
 
@@ -365,11 +366,51 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
     return out;
 }
 
+// The paper's planar q6 of each layer in the vorticity plane: its centres projected on x-z (periodic,
+// of length o.box) and bonded by the Delaunay triangulation (order.hpp), averaged over every
+// q6_every-th frame; with psi6_squared, its estimate free of the 1/sqrt(bonds) noise floor.
+Estimates vorticity_plane_order(const std::vector<TrackTable>& tables, const TrackOptions& o) {
+    BlockSums sums(o.blocks, 3 * static_cast<std::size_t>(o.layers));  // per layer: frames, q6, psi6^2
+    for (const TrackTable& t : tables) {
+        const std::int64_t first = t.frame.front(), last = t.frame.back();
+        for (std::size_t begin = 0; begin < t.size();) {
+            std::size_t end = begin;
+            while (end < t.size() && t.frame[end] == t.frame[begin]) ++end;
+            if ((t.frame[begin] - first) % o.q6_every == 0) {
+                std::vector<std::vector<double>> u(o.layers), v(o.layers);
+                for (std::size_t r = begin; r < end; ++r) {
+                    const int k = layer_of(o.direction * (t.y[r] - o.wall), o);
+                    if (k < 0) continue;
+                    u[k].push_back(t.x[r] - o.box * std::floor(t.x[r] / o.box));
+                    v[k].push_back(t.z[r] - o.box * std::floor(t.z[r] / o.box));
+                }
+                const int block = static_cast<int>((t.frame[begin] - first) * o.blocks / (last - first + 1));
+                for (int k = 0; k < o.layers; ++k) {
+                    if (u[k].size() < 3) continue;
+                    const PlanarOrder order = plane_order(u[k], v[k], o.box, 0.0);
+                    if (!std::isfinite(order.q6)) continue;
+                    double* s = sums.of(block) + 3 * static_cast<std::size_t>(k);
+                    s[0] += 1.0, s[1] += order.q6, s[2] += order.psi6_squared;
+                }
+            }
+            begin = end;
+        }
+    }
+    return jackknife(sums, [&](const std::vector<double>& s) {
+        std::vector<double> out;
+        for (int k = 0; k < o.layers; ++k) {
+            out.push_back(ratio(s[3 * k + 1], s[3 * k]));
+            out.push_back(ratio(s[3 * k + 2], s[3 * k]));
+        }
+        return out;
+    });
+}
+
 }  // namespace
 
 TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptions& o, const std::string& command) {
     if (!(o.layer_width > 0.0) || o.layers < 1 || !(o.travel > 0.0) || !(o.profile_bin > 0.0) || !(o.density_bin > 0.0) ||
-        o.max_lag < 1 || o.blocks < 2 || (o.direction != 1 && o.direction != -1))
+        o.max_lag < 1 || o.blocks < 2 || (o.direction != 1 && o.direction != -1) || !(o.box >= 0.0) || o.q6_every < 1)
         throw InputError("edstat track: layer width, travel and bins must be positive, layers and max lag at least 1, "
                          "blocks at least 2 and the direction +1 or -1");
     std::vector<Tracks> all;
@@ -402,6 +443,16 @@ TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptio
     if (truth)
         for (const char* name : {"true_decay_strain", "true_decay_strain_err", "true_psi_min", "true_psi_min_err"})
             layers.columns.push_back({name, "1"});
+    const bool order = o.box > 0.0;
+    Estimates q6;
+    if (order) {
+        q6 = vorticity_plane_order(tables, o);
+        for (const char* name : {"q6_xz", "q6_xz_err", "psi6_squared_xz", "psi6_squared_xz_err"}) layers.columns.push_back({name, "1"});
+        layers.notes.push_back("q6_xz: the planar bond order of the layer's centres in the vorticity plane (x-z, periodic of "
+                               "length " + format_number(o.box) + " d; Delaunay bonds), q6 = |sum exp(6 i theta)| / B, averaged "
+                               "over every " + std::to_string(o.q6_every) + "th frame; psi6_squared_xz its estimate without the "
+                               "1/sqrt(B) floor of random bonds");
+    }
     for (int k = 0; k < o.layers; ++k) {
         LayerResult layer = layer_tables(all, k, o, profile.mean_flow[k], profile.strain_rate[k], command);
         std::vector<double> row = {static_cast<double>(k), k * o.layer_width, (k + 1) * o.layer_width, peaks[k],
@@ -411,6 +462,11 @@ TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptio
             row.push_back(layer.bias[m]);
             row.push_back(layer.bias_error[m]);
         }
+        if (order)
+            for (int m = 0; m < 2; ++m) {
+                row.push_back(q6.value[2 * k + m]);
+                row.push_back(q6.error[2 * k + m]);
+            }
         layers.rows.push_back(row);
         out.psi.push_back(std::move(layer.psi));
         out.msd.push_back(std::move(layer.msd));

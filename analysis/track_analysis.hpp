@@ -29,6 +29,10 @@ struct TrackOptions {
     double density_bin = 0.05;    // d: bins of the number density
     std::int64_t max_lag = 200;   // frames
     int blocks = 10;              // the jackknife's blocks of origin frames (per table)
+    // The planar bond order per layer in the vorticity plane (x-z) needs x and z periodic, of one
+    // length `box` (a simulation's); 0 = not computed. Every q6_every-th frame is used.
+    double box = 0.0;
+    std::int64_t q6_every = 10;
 };
 
 struct TrackTables {

@@ -4,7 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
+#include <random>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -226,6 +228,40 @@ TEST_F(Track, AnOutputThatExistsIsRefusedAndLeftAsItWas) {
     EXPECT_NE(err.find("exists"), std::string::npos) << err;
     EXPECT_TRUE(fs::exists(out / "mine.txt"));
     EXPECT_FALSE(fs::exists(out / "layers.tsv"));
+}
+
+}  // namespace
+
+namespace {
+
+// A layer holding a triangular lattice in the vorticity plane (8 rows of 7, spacing L/7, the rows
+// L/8 apart: 0.875 of the spacing, within 1 % of the ideal sqrt(3)/2; an even number of rows keeps
+// the rows' alternating shift across the periodic seam) and a layer of random centres, both at rest.
+TEST_F(Track, PlanarBondOrderPerLayerTellsALatticeFromRandomCentres) {
+    const double L = 8.0;
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "frame,particle,t,x,y,z\n";
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> uniform(0.0, L);
+    std::vector<std::array<double, 2>> random_centres(56);
+    for (auto& c : random_centres) c = {uniform(rng), uniform(rng)};
+    for (int f = 0; f < 20; ++f) {
+        int id = 0;
+        for (int row = 0; row < 8; ++row)
+            for (int col = 0; col < 7; ++col)
+                csv << f << ',' << id++ << ',' << 0.1 * f << ',' << (col + 0.5 * (row % 2)) * L / 7 << ",1.5," << row * L / 8 << '\n';
+        for (const auto& c : random_centres) csv << f << ',' << id++ << ',' << 0.1 * f << ',' << c[0] << ",2.5," << c[1] << '\n';
+    }
+    const fs::path table = write("planes.csv", csv.str()), out = dir_ / "planes";
+    ASSERT_EQ(track(table.string() + " --blocks 2 --box 8 --q6-every 5 -o " + out.string()), 0);
+    const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
+    EXPECT_GT(at(layers, 1, "q6_xz"), 0.95);
+    EXPECT_GT(at(layers, 1, "psi6_squared_xz"), 0.9);
+    // Random centres: psi6^2 near 0 (a single pattern, so no error bar to speak of), q6 at its floor.
+    EXPECT_LT(std::fabs(at(layers, 2, "psi6_squared_xz")), 0.05);
+    EXPECT_LT(at(layers, 2, "q6_xz"), 0.25);
+    EXPECT_TRUE(std::isnan(at(layers, 3, "q6_xz")));  // an empty layer
 }
 
 }  // namespace
