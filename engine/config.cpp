@@ -466,7 +466,7 @@ const std::vector<KeyDoc>& config_keys() {
         const RunConfig defaults;
         for (const auto& spec : specs())
             out.push_back({spec.section, spec.name, spec.unit, value_text(defaults, spec), format_range(spec),
-                           spec.meaning, spec.file_start_only});
+                           spec.meaning, spec.file_start_only, spec.camera_only});
         return out;
     }();
     return docs;

@@ -70,6 +70,7 @@ struct ConfigError : std::runtime_error {
 struct KeyDoc {
     std::string section, name, unit, default_value, allowed, meaning;
     bool file_start_only = false;  // stated, and written in config_text, only with start = "file"
+    bool camera_only = false;      // written in config_text only with camera_frames > 0
 };
 
 // The keys a config's TOML text states, each read and checked against its own range, and the names

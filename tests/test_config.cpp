@@ -77,17 +77,20 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
 }
 
 TEST(Config, EveryKeyIsDocumented) {
-    edmd::RunConfig file_start;
+    edmd::RunConfig file_start, filmed;
     file_start.start = "file";
+    filmed.camera_frames = 1;
     for (const auto& k : edmd::config_keys()) {
         EXPECT_FALSE(k.unit.empty()) << k.name;
         EXPECT_FALSE(k.allowed.empty()) << k.name;
         EXPECT_FALSE(k.meaning.empty()) << k.name;
-        // The keys of a file start appear in the text of file starts only (test_start_file.cpp).
-        const std::string line = k.name + " = " + k.default_value;
-        EXPECT_NE(edmd::config_text(k.file_start_only ? file_start : edmd::RunConfig{}).find(line), std::string::npos)
-            << k.name;
-        if (k.file_start_only) {
+        // The keys of a file start appear in the text of file starts only (test_start_file.cpp),
+        // the camera's in the text of runs with a camera only, so that other configs read and hash
+        // as they did before these keys.
+        const std::string line = k.name + " = " + (k.camera_only && k.name == "camera_frames" ? "1" : k.default_value);
+        const edmd::RunConfig& shown = k.file_start_only ? file_start : k.camera_only ? filmed : edmd::RunConfig{};
+        EXPECT_NE(edmd::config_text(shown).find(line), std::string::npos) << k.name;
+        if (k.file_start_only || k.camera_only) {
             EXPECT_EQ(edmd::config_text(edmd::RunConfig{}).find(k.name + " = "), std::string::npos) << k.name;
         }
     }
