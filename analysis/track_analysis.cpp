@@ -61,6 +61,7 @@ double ratio(double numerator, double count) { return count > 0.0 ? numerator / 
 // A table's rows grouped by particle, each particle's points in frame order, and its frame range.
 struct Tracks {
     std::vector<std::vector<Point>> particles;
+    std::vector<std::int64_t> frames;  // the frame numbers present (a missing one is a gap)
     std::int64_t first_frame = 0, last_frame = 0;
     double frame_interval = 0.0;
     bool has_velocity = false;
@@ -75,6 +76,8 @@ Tracks tracks_of(const TrackTable& t, const TrackOptions& o) {
     out.last_frame = t.frame.back();
     out.frame_interval = t.frame_interval;
     out.has_velocity = t.has_velocity;
+    for (std::size_t r = 0; r < t.size(); ++r)
+        if (r == 0 || t.frame[r] != t.frame[r - 1]) out.frames.push_back(t.frame[r]);
     std::vector<std::size_t> order(t.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return t.particle[a] < t.particle[b]; });
@@ -115,6 +118,15 @@ void for_each_stretch(const std::vector<Tracks>& all, int k, const TrackOptions&
         }
 }
 
+// The largest distance from the rough wall of any centre: how far the profiles reach.
+double farthest(const std::vector<Tracks>& all) {
+    double s_max = 0.0;
+    for (const Tracks& tracks : all)
+        for (const auto& points : tracks.particles)
+            for (const Point& p : points) s_max = std::max(s_max, p.s);
+    return s_max;
+}
+
 // One-frame displacement velocities, binned by the midpoint's s: the mean velocity profile.
 struct Profile {
     Table table;
@@ -122,10 +134,7 @@ struct Profile {
 };
 
 Profile velocity_profile(const std::vector<Tracks>& all, const TrackOptions& o, const std::string& command) {
-    double s_max = 0.0;
-    for (const Tracks& tracks : all)
-        for (const auto& points : tracks.particles)
-            for (const Point& p : points) s_max = std::max(s_max, p.s);
+    const double s_max = farthest(all);
     const std::size_t bins = static_cast<std::size_t>(std::floor(s_max / o.profile_bin)) + 1;
     // Per bin: count, vx, vy, vz; then per layer: count, s, s^2, vx, s vx.
     BlockSums sums(o.blocks, 4 * bins + 5 * static_cast<std::size_t>(o.layers));
@@ -182,14 +191,11 @@ Profile velocity_profile(const std::vector<Tracks>& all, const TrackOptions& o, 
 // Spheres per frame and per d of s, in bins of density_bin: the layering near the rough wall.
 Table number_density(const std::vector<Tracks>& all, const TrackOptions& o, const std::string& command,
                      std::vector<double>& peak_of_layer) {
-    double s_max = 0.0;
-    for (const Tracks& tracks : all)
-        for (const auto& points : tracks.particles)
-            for (const Point& p : points) s_max = std::max(s_max, p.s);
+    const double s_max = farthest(all);
     const std::size_t bins = static_cast<std::size_t>(std::floor(s_max / o.density_bin)) + 1;
     BlockSums sums(o.blocks, bins + 1);  // the counts, then the frames of the block
     for (const Tracks& tracks : all) {
-        for (std::int64_t f = tracks.first_frame; f <= tracks.last_frame; ++f) sums.of(tracks.block_of(f, o.blocks))[bins] += 1.0;
+        for (const std::int64_t f : tracks.frames) sums.of(tracks.block_of(f, o.blocks))[bins] += 1.0;
         for (const auto& points : tracks.particles)
             for (const Point& p : points)
                 if (p.s >= 0.0) sums.of(tracks.block_of(p.frame, o.blocks))[static_cast<std::size_t>(std::floor(p.s / o.density_bin))] += 1.0;
@@ -214,7 +220,9 @@ Table number_density(const std::vector<Tracks>& all, const TrackOptions& o, cons
         if (best == bins || !(e.value[best] > 0.0)) continue;
         const double left = e.value[best - 1], middle = e.value[best], right = e.value[best + 1];
         const double curvature = left - 2.0 * middle + right;
-        const double shift = curvature < 0.0 ? 0.5 * (left - right) / curvature : 0.0;
+        // Only a true local maximum is refined (a peak at the layer's edge, the density still rising
+        // into the next layer, stays at its bin); the vertex then lies within half a bin.
+        const double shift = curvature < 0.0 && middle >= left && middle >= right ? 0.5 * (left - right) / curvature : 0.0;
         peak_of_layer[k] = (best + 0.5 + shift) * o.density_bin;
     }
     return table;
@@ -229,14 +237,17 @@ double decay_strain(const std::vector<double>& strain, const std::vector<double>
     return std::nan("");
 }
 double least_after_first(const std::vector<double>& psi) {
-    return psi.size() > 1 ? *std::min_element(psi.begin() + 1, psi.end()) : std::nan("");
+    double least = std::nan("");
+    for (std::size_t j = 1; j < psi.size(); ++j)
+        if (std::isfinite(psi[j]) && !(psi[j] >= least)) least = psi[j];
+    return least;
 }
 
 struct LayerResult {
     Table psi, msd;
     int frames_per_velocity = 1;
     double samples = 0.0;
-    std::vector<double> bias, bias_error;  // decay strain and least psi: displacement, then true
+    std::vector<double> bias, bias_error;  // decay strain, decay time, least psi: by displacement, then true
 };
 
 // ψ and the MSD of layer k. Per lag j the sums are: pairs, then Δu_a(t) Δu_a(t + j) for a = x, y, z by
@@ -246,8 +257,9 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
     LayerResult out;
     const double dt = all.front().frame_interval;
     const bool truth = std::all_of(all.begin(), all.end(), [](const Tracks& t) { return t.has_velocity; });
-    const double interval = std::fabs(mean_flow) > 0.0 ? o.travel / std::fabs(mean_flow) : dt;
-    out.frames_per_velocity = static_cast<int>(std::clamp<double>(std::llround(interval / dt), 1.0, static_cast<double>(o.max_lag)));
+    // No mean flow (or an unknown one): the longest interval the lags allow.
+    const double frames = std::fabs(mean_flow) > 0.0 ? o.travel / std::fabs(mean_flow) / dt : static_cast<double>(o.max_lag);
+    out.frames_per_velocity = static_cast<int>(std::llround(std::clamp(frames, 1.0, static_cast<double>(o.max_lag))));
     const int n = out.frames_per_velocity;
     const std::size_t lags = static_cast<std::size_t>(o.max_lag) + 1;
     // The mean of each layer's velocities (both kinds), over every point that has a displacement velocity.
@@ -293,9 +305,10 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
     std::size_t psi_lags = 0, msd_lags = 0;
     while (psi_lags < lags && psi_total[7 * psi_lags] > 0.0) ++psi_lags;
     while (msd_lags < lags && msd_total[4 * msd_lags] > 0.0) ++msd_lags;
-    const double gamma = std::fabs(strain_rate);
-    std::vector<double> strain(psi_lags);
-    for (std::size_t j = 0; j < psi_lags; ++j) strain[j] = gamma * j * dt;
+    // The layer's strain; nan where it has no shear (a uniform flow), whose decay is in time alone.
+    const double gamma = std::fabs(strain_rate) > 0.0 ? std::fabs(strain_rate) : std::nan("");
+    std::vector<double> strain(psi_lags), lag_time(psi_lags);
+    for (std::size_t j = 0; j < psi_lags; ++j) strain[j] = gamma * j * dt, lag_time[j] = j * dt;
     // ψ_aa(j) = c_aa(j) / c_aa(0), c the mean product; ψ averaged over x and z pools both components.
     auto psi_of = [&](const std::vector<double>& t) {
         std::vector<double> out;
@@ -312,6 +325,7 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
             std::vector<double> psi_xz(psi_lags);
             for (std::size_t j = 0; j < psi_lags; ++j) psi_xz[j] = out[kind * 4 * psi_lags + 4 * j + 3];
             out.push_back(decay_strain(strain, psi_xz));
+            out.push_back(decay_strain(lag_time, psi_xz));
             out.push_back(least_after_first(psi_xz));
         }
         return out;
@@ -344,7 +358,7 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
         table.rows.push_back(row);
     }
     const std::size_t bias_at = (truth ? 2 : 1) * 4 * psi_lags;
-    for (int m = 0; m < 4; ++m) {
+    for (int m = 0; m < 6; ++m) {
         const bool present = psi_lags > 0 && bias_at + m < psi.value.size();
         out.bias.push_back(present ? psi.value[bias_at + m] : std::nan(""));
         out.bias_error.push_back(present ? psi.error[bias_at + m] : std::nan(""));
@@ -406,6 +420,9 @@ Estimates vorticity_plane_order(const std::vector<TrackTable>& tables, const Tra
     });
 }
 
+TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTable>& tables, const TrackOptions& o,
+                      const std::string& command);
+
 }  // namespace
 
 TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptions& o, const std::string& command) {
@@ -424,6 +441,21 @@ TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptio
                              " has " + format_number(tables.front().frame_interval) + ": pooled tables need one frame rate");
         all.push_back(tracks_of(t, o));
     }
+    // The profiles' bins reach the farthest centre, and the lags no farther than the longest table.
+    if (const double s_max = farthest(all); s_max > 1e4)
+        throw InputError("edstat track: a centre lies " + format_number(s_max) + " d from the rough wall's plane (y = " +
+                         format_number(o.wall) + "); at most 10^4 d: check --wall and that lengths are in diameters");
+    TrackOptions options = o;
+    std::int64_t span = 1;
+    for (const TrackTable& t : tables) span = std::max(span, t.frame.back() - t.frame.front());
+    options.max_lag = std::min(o.max_lag, span);
+    return tables_of(all, tables, options, command);
+}
+
+namespace {
+
+TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTable>& tables, const TrackOptions& o,
+                      const std::string& command) {
     TrackTables out;
     const Profile profile = velocity_profile(all, o, command);
     out.profile = profile.table;
@@ -435,14 +467,17 @@ TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptio
                     "one row per layer k: k w <= s < (k + 1) w from the rough wall; density_peak the s of its highest "
                     "density; mean_flow and strain_rate from the one-frame velocities inside it (strain_rate the slope of "
                     "v_x against s); frames_per_velocity the displacement interval of the experiment's method; "
-                    "decay_strain where psi_xz first falls below 1/e, psi_min its least value after lag 0" +
+                    "decay_strain and decay_time where psi_xz first falls below 1/e (decay_strain nan in a layer "
+                    "without shear), psi_min its least value after lag 0" +
                         std::string(truth ? "; true_: from the true velocities over the same pairs" : "")};
     layers.columns = {{"layer", "1"}, {"s_from", "d"}, {"s_to", "d"}, {"density_peak", "d"}, {"mean_flow", "d/time"},
                       {"strain_rate", "1/time"}, {"frames_per_velocity", "1"}, {"velocity_interval", "time"},
-                      {"samples", "1"}, {"decay_strain", "1"}, {"decay_strain_err", "1"}, {"psi_min", "1"}, {"psi_min_err", "1"}};
+                      {"samples", "1"}, {"decay_strain", "1"}, {"decay_strain_err", "1"}, {"decay_time", "time"},
+                      {"decay_time_err", "time"}, {"psi_min", "1"}, {"psi_min_err", "1"}};
     if (truth)
-        for (const char* name : {"true_decay_strain", "true_decay_strain_err", "true_psi_min", "true_psi_min_err"})
-            layers.columns.push_back({name, "1"});
+        for (const auto& [name, unit] : {std::pair{"true_decay_strain", "1"}, {"true_decay_strain_err", "1"}, {"true_decay_time", "time"},
+                                          {"true_decay_time_err", "time"}, {"true_psi_min", "1"}, {"true_psi_min_err", "1"}})
+            layers.columns.push_back({name, unit});
     const bool order = o.box > 0.0;
     Estimates q6;
     if (order) {
@@ -458,7 +493,7 @@ TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptio
         std::vector<double> row = {static_cast<double>(k), k * o.layer_width, (k + 1) * o.layer_width, peaks[k],
                                    profile.mean_flow[k], profile.strain_rate[k], static_cast<double>(layer.frames_per_velocity),
                                    layer.frames_per_velocity * all.front().frame_interval, layer.samples};
-        for (int m = 0; m < (truth ? 4 : 2); ++m) {
+        for (int m = 0; m < (truth ? 6 : 3); ++m) {
             row.push_back(layer.bias[m]);
             row.push_back(layer.bias_error[m]);
         }
@@ -473,5 +508,7 @@ TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptio
     }
     return out;
 }
+
+}  // namespace
 
 }  // namespace analysis

@@ -34,14 +34,16 @@ std::vector<std::string> split_commas(const std::string& line) {
     return fields;
 }
 
-std::string row_name(const std::string& path, std::size_t row) { return path + ": row " + std::to_string(row); }
+std::string row_name(const std::string& path, std::size_t row, std::size_t line = 0) {
+    return path + ": row " + std::to_string(row) + (line ? " (line " + std::to_string(line) + ")" : "");
+}
 
 template <typename T>
-T parse_field(const std::string& text, const std::string& path, std::size_t row, const std::string& column) {
+T parse_field(const std::string& text, const std::string& path, std::size_t row, std::size_t line, const std::string& column) {
     T value{};
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (error != std::errc() || end != text.data() + text.size() || text.empty())
-        throw InputError(row_name(path, row) + ": column " + column + " holds '" + text + "', not " +
+        throw InputError(row_name(path, row, line) + ": column " + column + " holds '" + text + "', not " +
                          (std::is_integral_v<T> ? "an integer" : "a number"));
     return value;
 }
@@ -66,8 +68,12 @@ TrackTable read_csv(const std::string& path) {
     table.path = path;
     std::string line;
     std::vector<std::string> names;
-    while (names.empty() && std::getline(in, line))
+    std::size_t line_number = 0;
+    while (names.empty() && std::getline(in, line)) {
+        ++line_number;
+        if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
         if (!trimmed(line).empty() && trimmed(line)[0] != '#') names = split_commas(line);
+    }
     if (names.empty()) throw InputError(path + ": no header row (frame,particle,t,x,y,z)");
     check_columns(names, path, table.has_velocity);
     auto index_of = [&](const char* name) {
@@ -77,15 +83,17 @@ TrackTable read_csv(const std::string& path) {
     const char* column_names[] = {"t", "x", "y", "z", "vx", "vy", "vz"};
     const std::size_t used = table.has_velocity ? 7 : 4;
     for (std::size_t row = 1; std::getline(in, line);) {
+        ++line_number;
         if (trimmed(line).empty() || trimmed(line)[0] == '#') continue;
         const std::vector<std::string> fields = split_commas(line);
         if (fields.size() != names.size())
-            throw InputError(row_name(path, row) + ": " + std::to_string(fields.size()) + " fields, the header names " +
-                             std::to_string(names.size()));
-        table.frame.push_back(parse_field<std::int64_t>(fields[index_of("frame")], path, row, "frame"));
-        table.particle.push_back(parse_field<std::int64_t>(fields[index_of("particle")], path, row, "particle"));
+            throw InputError(row_name(path, row, line_number) + ": " + std::to_string(fields.size()) +
+                             " fields, the header names " + std::to_string(names.size()));
+        table.frame.push_back(parse_field<std::int64_t>(fields[index_of("frame")], path, row, line_number, "frame"));
+        table.particle.push_back(parse_field<std::int64_t>(fields[index_of("particle")], path, row, line_number, "particle"));
         for (std::size_t c = 0; c < used; ++c)
-            columns[c]->push_back(parse_field<double>(fields[index_of(column_names[c])], path, row, column_names[c]));
+            columns[c]->push_back(parse_field<double>(fields[index_of(column_names[c])], path, row, line_number, column_names[c]));
+        table.line.push_back(line_number);
         ++row;
     }
     return table;
@@ -141,6 +149,9 @@ void check_rows(TrackTable& table) {
     const std::int64_t first_frame = table.frame.front();
     std::int64_t last_frame = first_frame;
     double first_time = table.t.front(), last_time = table.t.front();
+    auto row_name = [&](const std::string&, std::size_t row) {
+        return analysis::row_name(path, row, table.line.empty() ? 0 : table.line[row - 1]);
+    };
     for (std::size_t k = 0; k < table.size(); ++k) {
         const std::size_t row = k + 1;
         if (table.frame[k] < last_frame)

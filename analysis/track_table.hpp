@@ -21,6 +21,7 @@ struct TrackTable {
     // One entry per row, in the file's order (sorted by frame).
     std::vector<std::int64_t> frame, particle;
     std::vector<double> t, x, y, z, vx, vy, vz;
+    std::vector<std::size_t> line;  // CSV: each row's line in the file (for messages; empty for HDF5)
     double frame_interval = 0.0;  // Δt (0 for a single frame)
     std::size_t size() const { return frame.size(); }
 };

@@ -92,7 +92,7 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::multitau_points, 4, 1024, false, false, {}},
         {"sample", "multitau_averaging", "1", "m: level l correlates lags j m^l (positions decimated, velocities averaged over m^l samples)",
          &RunConfig::multitau_averaging, 2, 16, false, false, {}},
-        {"sample", "camera_frames", "1", "the virtual camera: frames of every sphere's continuous (unwrapped) centre and true velocity, camera_interval apart from the start of production, stored as a track table in the run file (/results/camera); 0 = off; at most 2 GiB of frames",
+        {"sample", "camera_frames", "1", "the virtual camera: frames of every sphere's continuous (unwrapped) centre and true velocity, camera_interval apart from the start of production, stored as a track table in the run file (/results/camera); 0 = off; at most 2 GiB of frames (120 B per sphere and frame, counting their writing)",
          &RunConfig::camera_frames, 0, 1e9, false, false, {}, nullptr, false, true},
         {"sample", "camera_interval", "tau", "camera_frames > 0: the time between camera frames",
          &RunConfig::camera_interval, 0, inf, true, true, {}, nullptr, false, true},
@@ -349,14 +349,15 @@ void validate(const RunConfig& config, const std::string& source) {
         fail(source, "[sample] multitau_points = " + std::to_string(config.multitau_points) +
                          " must be a multiple of multitau_averaging = " + std::to_string(config.multitau_averaging) +
                          ", at least twice it");
-    // The camera's frames stay in memory (and in checkpoints) until the run file is written.
-    constexpr double most_camera_bytes = 2.0 * (1 << 30);
-    const double camera_bytes = static_cast<double>(config.camera_frames) * static_cast<double>(config.particles) * 48.0;
+    // The camera's frames stay in memory (and in checkpoints) until the run file is written, which
+    // makes its columns beside them: 48 B a sphere and frame kept, 72 B more while written.
+    constexpr double most_camera_bytes = 2.0 * (1 << 30), bytes_per_row = 120.0;
+    const double camera_bytes = static_cast<double>(config.camera_frames) * static_cast<double>(config.particles) * bytes_per_row;
     if (camera_bytes > most_camera_bytes)
         fail(source, "[sample] camera_frames = " + std::to_string(config.camera_frames) + " of " +
                          std::to_string(config.particles) + " spheres is " + format_real(camera_bytes / (1 << 30)) +
                          " GiB; at most 2 GiB: camera_frames <= " +
-                         std::to_string(static_cast<std::int64_t>(most_camera_bytes / (48.0 * static_cast<double>(config.particles)))));
+                         std::to_string(static_cast<std::int64_t>(most_camera_bytes / (bytes_per_row * static_cast<double>(config.particles)))));
     if (config.production_collisions() < config.blocks)
         fail(source, "[run] blocks = " + std::to_string(config.blocks) +
                          " is more than the production phase has collisions (" +

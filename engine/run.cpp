@@ -274,7 +274,10 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
             if (config.camera_noise > 0.0)
                 for (int axis = 0; axis < 3; ++axis) r[axis] += config.camera_noise * camera_noise(config.seed, frame, id, axis);
             run.camera.positions.push_back(r);
-            run.camera.velocities.push_back(sim.velocity(id));
+            // The continuous trajectory's velocity: each re-entry took ±γ̇L off the box copy's v_x.
+            Vec3 v = sim.velocity(id);
+            v.x += image[1] * sim.boundary().image_speed();
+            run.camera.velocities.push_back(v);
         }
     };
     struct Observation {
@@ -290,7 +293,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         const double next_event = sim.next_event_time();
         for (int kind = 0; kind < 4; ++kind) {
             const Observation& o = observations[kind];
-            if (!o.active) continue;
+            if (!o.active || (kind == 3 && static_cast<std::int64_t>(run.camera.times.size()) >= config.camera_frames)) continue;
             std::int64_t& count = observed[kind];
             for (double t = t0 + count * o.interval; t <= next_event; t = t0 + ++count * o.interval) o.observe(t);
         }

@@ -46,8 +46,18 @@ inline double predict_fixed_contact(Vec3 d, Vec3 v, Vec3 a, double horizon) {
     const double c3 = 0.5 * dot(a, a), c2 = 1.5 * dot(a, v), c1 = dot(v, v) + dot(a, d), c0 = dot(d, v);
     double roots[3];
     int found = 0;
-    if (c3 > 0.0) found = gsl_poly_solve_cubic(c2 / c3, c1 / c3, c0 / c3, &roots[0], &roots[1], &roots[2]);
-    else if (c1 != 0.0) roots[found++] = -c0 / c1;  // no acceleration: r·ṙ = c1 t + c0
+    if (c3 > 0.0) {
+        found = gsl_poly_solve_cubic(c2 / c3, c1 / c3, c0 / c3, &roots[0], &roots[1], &roots[2]);
+        // Under weak gravity the monic coefficients are large and a small root loses digits to
+        // cancellation: two Newton steps on the cubic itself restore them.
+        for (int k = 0; k < found; ++k)
+            for (int step = 0; step < 2; ++step) {
+                const double t = roots[k], slope = (3 * c3 * t + 2 * c2) * t + c1;
+                if (slope != 0.0) roots[k] = t - (((c3 * t + c2) * t + c1) * t + c0) / slope;
+            }
+    } else if (c1 != 0.0) {
+        roots[found++] = -c0 / c1;  // no acceleration: r·ṙ = c1 t + c0
+    }
     for (int k = 1; k < found; ++k)  // at most three: in order by exchanges
         for (int m = k; m > 0 && roots[m] < roots[m - 1]; --m) std::swap(roots[m], roots[m - 1]);
     std::array<double, 5> ends{};
@@ -61,6 +71,7 @@ inline double predict_fixed_contact(Vec3 d, Vec3 v, Vec3 a, double horizon) {
         last = std::max(1.0, 2.0 * ends[count - 1]);
         while (last < 1e15 && !(gap(last) > 3.0 && approach(last) > 0.0)) last *= 2.0;
     }
+    const int critical = count - 1;  // ends[1 .. critical] are roots of r·ṙ
     ends[count++] = last;
     int first = 0;
     if (touching) {
@@ -70,7 +81,7 @@ inline double predict_fixed_contact(Vec3 d, Vec3 v, Vec3 a, double horizon) {
         // acceleration turned the sphere back before it was clear: that is the contact. Otherwise
         // the search starts after the first stretch.
         if (approach(0.5 * ends[1]) < 0.0) return 0.0;
-        if (!(gap(ends[1]) > 0.0)) return ends[1] < horizon ? ends[1] : never;
+        if (!(gap(ends[1]) > 0.0)) return critical >= 1 && ends[1] < horizon ? ends[1] : never;
         first = 1;
     }
     for (int k = first; k + 1 < count; ++k) {

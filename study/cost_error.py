@@ -4,8 +4,8 @@
     cost_error.py PRESET_DIR   -> PRESET_DIR/tables/cost_error.tsv (one row per run and quantity)
 
 The ladders are the sweeps a preset marks `ladder = "<group>"`; edpreset lists their runs in
-PRESET_DIR/ladders.tsv. A ladder is of one of three kinds, read off its configs: elastic (at rest),
-sheared, or a correlator comparison (its runs differ in sample.correlator). For each quantity a
+PRESET_DIR/ladders.tsv. A ladder is of one of three kinds, read off its runs' parameters (tables/parameters.tsv): elastic (at rest),
+sheared, or a correlator comparison (its runs differ in correlator). For each quantity a
 figure of the paper rests on: its value, its statistical error (the jackknife error of the tables,
 where the table has one) and its distance to a reference: Carnahan-Starling for Z, otherwise the
 ladder's run with the most collisions (N x production; the larger N on a tie), whose own distance is

@@ -122,7 +122,9 @@ class Methods:
         worst = max((row['max_overlap'] for row in self.stability if math.isfinite(row['max_overlap'])), default=float('nan'))
         paper = [row for row in self.stability if abs(row['restitution'] - 0.9) < 1e-9 and row['packing_fraction'] <= 0.59 + 1e-9]
         paper_ok = all(row['verdict'] == 'steady' for row in paper)
-        first = next(row['run'] for row in self.stability if row['run'] in self.parameters)  # they share the protocol
+        first = next((row['run'] for row in self.stability if row['run'] in self.parameters), None)  # they share the protocol
+        if first is None:
+            raise SystemExit(f'{self.dir}/tables/stability-parameters.tsv: no run of the stability map completed')
         tc = max(row['tc_time'] for row in self.stability)
         return (f'![Sheared runs ({self.protocol(first)}, $\\dot\\gamma$ = {number(self.parameters[first]["shear_rate"])}, '
                 f'start {self.parameters[first]["start"]}) over restitution and packing fraction, without (left) and with (right) the TC model ($t_c$ = {number(tc)}). What to see: '

@@ -5,7 +5,7 @@
 
 Writes PRESET_DIR/tables/tails.tsv (one row per sheared set), tails-verdict.tsv (one row per
 packing fraction) and tails-elastic.tsv (one row per elastic set). Everything is computed from
-edstat's tables (vacf, fit-tail, summary) and the configs; the errors are delete-one-block
+edstat's tables (vacf, fit-tail, summary, parameters); the errors are delete-one-block
 jackknife errors from the vacf table's replicates psi_jk1 .. psi_jkB, the intervals Student t
 on B - 1 degrees of freedom.
 

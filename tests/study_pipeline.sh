@@ -59,7 +59,7 @@ incremental)
     ./runs/sheared-050-r1.h5 ./runs/sheared-050-r2.h5 \
     ./tables/vacf-sheared-050.tsv ./tables/msd-sheared-050.tsv ./tables/q6-sheared-050.tsv \
     ./tables/fit-exp-sheared-050.tsv ./tables/fit-power-sheared-050.tsv \
-    ./tables/summary.tsv ./tables/timing.tsv \
+    ./tables/summary.tsv ./tables/timing.tsv ./tables/parameters.tsv \
     ./figures/exponents.pdf ./figures/exponents.png ./figures/fig3b.pdf ./figures/fig3b.png ./figures/fig4.pdf ./figures/fig4.png \
     ./figures/components.pdf ./figures/components.png ./report.filled.md ./report.pdf | sort)
   if [ "$changed" != "$expected" ]; then

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -93,7 +94,19 @@ TEST_F(Camera, FramesAreTheContinuousTrajectoriesAndTheTrueVelocities) {
     for (std::size_t k = 1; k < frames; ++k)
         for (std::size_t i = 0; i < n; ++i) largest = std::max(largest, std::fabs(y[k * n + i] - y[(k - 1) * n + i]));
     EXPECT_LT(largest, 0.5);
-    EXPECT_GT(vx.size(), 0u);
+    // The velocities are those of the continuous trajectories: the x displacement between frames is
+    // about the mean of the two v_x (exactly, without a collision between), also for centres that
+    // have crossed the sheared boundary (y outside [0, L)), whose box copy moves γ̇L slower or faster.
+    std::vector<double> misfit;
+    for (std::size_t k = 1; k < frames; ++k)
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t a = (k - 1) * n + i, b = k * n + i;
+            if (std::floor(y[a] / L) == 0.0 || std::floor(y[b] / L) != std::floor(y[a] / L)) continue;
+            misfit.push_back(std::fabs((x[b] - x[a]) / 0.05 - 0.5 * (vx[a] + vx[b])));
+        }
+    ASSERT_GT(misfit.size(), 100u);
+    std::nth_element(misfit.begin(), misfit.begin() + misfit.size() / 2, misfit.end());
+    EXPECT_LT(misfit[misfit.size() / 2], 0.1 * L) << "median |dx/dt - v_x| of centres beyond the boundary";
 }
 
 TEST_F(Camera, NoiseIsTheStatedGaussianAndLeavesTheDynamicsAlone) {

@@ -199,14 +199,17 @@ TEST_F(Track, BadTablesExitTwoNamingTheRowAndWriteNothing) {
     } cases[] = {
         {"missing_column", replaced("frame,particle,t,x,y,z", "frame,particle,t,x,y"), "no column 'z'"},
         {"some_velocities", replaced(",vx,vy,vz", ",vx,vy,speed"), "only some are columns"},
-        {"duplicate", replaced(row5, "0,1,0,"), "row 5: particle 1 in frame 0 again (first at row 1)"},
-        {"unsorted", good + "3,9,0.3,0,0,0,0,0,0\n", "row 45: frame 3 after frame 10"},
-        {"not_a_number", replaced(row5, "1,1,0.1x,"), "row 5: column t holds '0.1x', not a number"},
-        {"not_an_integer", replaced(row5, "1.5,1,0.1,"), "row 5: column frame holds '1.5', not an integer"},
-        {"short_row", good + "11,1,1.1,0,0\n", "row 45: 5 fields, the header names 9"},
-        {"two_times_in_a_frame", replaced(row5, "1,1,0.13,"), "row 6: t = 0.1, but frame 1 began at t = 0.13"},
-        {"off_the_clock", csv_of(hand_made_rows(), 0.03), "row 5: frame 1 at t = 0.13, off the uniform frame clock"},
+        {"duplicate", replaced(row5, "0,1,0,"), "row 5 (line 6): particle 1 in frame 0 again (first at row 1)"},
+        {"unsorted", good + "3,9,0.3,0,0,0,0,0,0\n", "row 45 (line 46): frame 3 after frame 10"},
+        {"not_a_number", replaced(row5, "1,1,0.1x,"), "row 5 (line 6): column t holds '0.1x', not a number"},
+        {"not_an_integer", replaced(row5, "1.5,1,0.1,"), "row 5 (line 6): column frame holds '1.5', not an integer"},
+        {"short_row", good + "11,1,1.1,0,0\n", "row 45 (line 46): 5 fields, the header names 9"},
+        {"two_times_in_a_frame", replaced(row5, "1,1,0.13,"), "row 6 (line 7): t = 0.1, but frame 1 began at t = 0.13"},
+        {"off_the_clock", csv_of(hand_made_rows(), 0.03), "row 5 (line 6): frame 1 at t = 0.13, off the uniform frame clock"},
         {"empty", "frame,particle,t,x,y,z\n", "no rows"},
+        // Comment and blank lines do not count as rows, but the line number names where to look.
+        {"after_comments", std::string("\xEF\xBB\xBF# a tracker's note\n\n") + replaced(row5, "1,1,0.1x,"),
+         "row 5 (line 8): column t holds '0.1x'"},
     };
     for (const auto& c : cases) {
         const fs::path table = write(c.name + ".csv", c.text), out = dir_ / ("out_" + c.name);
@@ -217,6 +220,21 @@ TEST_F(Track, BadTablesExitTwoNamingTheRowAndWriteNothing) {
         EXPECT_FALSE(fs::exists(out)) << c.name;
         EXPECT_FALSE(fs::exists(out.string() + ".partial")) << c.name;
     }
+}
+
+// A frame missing from the table (a gap) is not counted as a frame that saw nobody.
+TEST_F(Track, AMissingFrameIsAGapNotAnEmptyFrame) {
+    std::vector<Row> rows;
+    for (const Row& r : hand_made_rows())
+        if (r.frame != 5) rows.push_back(r);
+    const fs::path table = write("gap.csv", csv_of(rows)), out = dir_ / "gap";
+    ASSERT_EQ(track(table.string() + " --blocks 2 -o " + out.string()), 0);
+    const analysis::ReadTable density = analysis::read_table((out / "density.tsv").string());
+    EXPECT_NEAR(at(density, 25, "density"), 20.0, 1e-9);  // A in its bin in each of the 10 frames there are
+    // No pair spans the gap: A and B have stretches of 5 frames (0 .. 4) and 5 (6 .. 10).
+    const analysis::ReadTable msd = analysis::read_table((out / "msd-layer-1.tsv").string());
+    ASSERT_EQ(msd.rows.size(), 5u);
+    EXPECT_EQ(at(msd, 0, "pairs"), 20.0);
 }
 
 TEST_F(Track, AnOutputThatExistsIsRefusedAndLeftAsItWas) {

@@ -34,6 +34,8 @@ TEST(WallKernels, ASphereFallingOntoAFixedOneTouchesItWhenItHasFallenItsHeight) 
 TEST(WallKernels, TouchingSpheresFollowTheRoundOffRule) {
     // Resting on top under gravity: the contact is now (else it sinks in).
     EXPECT_EQ(edmd::predict_fixed_contact({1, 0, 0}, {0, 0, 0}, {-1, 0, 0}, 10.0), 0.0);
+    // Touching, at rest and without gravity, for ever: never (not a contact at the end of time).
+    EXPECT_EQ(edmd::predict_fixed_contact({1, 0, 0}, {0, 0, 0}, {0, 0, 0}, edmd::never), edmd::never);
     // Touching and approaching: now. Touching and receding without gravity: never.
     EXPECT_EQ(edmd::predict_fixed_contact({1, 0, 0}, {-0.1, 0, 0}, {0, 0, 0}, 10.0), 0.0);
     EXPECT_EQ(edmd::predict_fixed_contact({1, 0, 0}, {0.1, 0, 0}, {0, 0, 0}, 10.0), edmd::never);
