@@ -39,6 +39,11 @@ add_test(NAME h5md_reader_opens_run_file COMMAND /usr/bin/python3 ${CMAKE_CURREN
          ${CMAKE_SOURCE_DIR}/analysis/export_gsd.py)
 set_tests_properties(h5md_reader_opens_run_file PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
 
+# The camera's CSV export reads back in edstat track as the run file does.
+add_test(NAME camera_csv_export COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_export_tracks.py $<TARGET_FILE:edsim>
+         $<TARGET_FILE:edstat> ${CMAKE_SOURCE_DIR}/analysis/export_tracks.py)
+set_tests_properties(camera_csv_export PROPERTIES LABELS pipeline)
+
 # The arrows between modules and rooms (docs/architecture.md), from the #include lines.
 add_test(NAME include_graph COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_include_graph.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(include_graph PROPERTIES LABELS unit)
