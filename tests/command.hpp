@@ -13,11 +13,10 @@
 namespace test {
 
 // The exit status of `command` (run by the shell), -1 if it did not exit; its stderr goes to `err`
-// when given, through a file of this process's own in the temporary directory.
-inline int run_status(const std::string& command, std::string* err = nullptr) {
+// when given, through a file in `folder` (the test's own temporary folder).
+inline int run_status(const std::string& command, const std::filesystem::path& folder, std::string* err = nullptr) {
     static int calls = 0;
-    const std::filesystem::path err_file =
-        std::filesystem::temp_directory_path() / ("test_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls));
+    const std::filesystem::path err_file = folder / ("stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls));
     const int raw = std::system((command + " 2> '" + err_file.string() + "'").c_str());
     if (err) {
         std::ifstream in(err_file);

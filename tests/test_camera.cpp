@@ -42,7 +42,7 @@ protected:
               std::pair{"none", ""}}) {
             std::ofstream(dir_ / (std::string(name) + ".toml")) << config(camera);
             ASSERT_EQ(run_status(std::string(EDSIM_BINARY) + " run -q " + (dir_ / (std::string(name) + ".toml")).string() +
-                                 " -o " + (dir_ / (std::string(name) + ".h5")).string()),
+                                 " -o " + (dir_ / (std::string(name) + ".h5")).string(), dir_),
                       0);
         }
     }
@@ -136,14 +136,14 @@ TEST_F(Camera, ARunWithoutTheCameraHasNoneAndItsConfigReadsAsBefore) {
     EXPECT_EQ(h5::read_string(none, "/parameters/config").find("camera"), std::string::npos);
     std::string err;
     EXPECT_EQ(run_status(std::string(EDSTAT_BINARY) + " track " + (dir_ / "none.h5").string() + " -o " +
-                         (dir_ / "none_tracks").string(), &err), 2);
+                         (dir_ / "none_tracks").string(), dir_, &err), 2);
     EXPECT_NE(err.find("without a camera"), std::string::npos) << err;
 }
 
 TEST_F(Camera, EdstatTrackReadsTheRunFileWithTheTrueVelocities) {
     const fs::path out = dir_ / "tracks";
     ASSERT_EQ(run_status(std::string(EDSTAT_BINARY) + " track " + (dir_ / "plain.h5").string() + " --layers 6 --max-lag 20 -o " +
-                         out.string()), 0);
+                         out.string(), dir_), 0);
     const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
     // Lees–Edwards: the mean flow rises by gamma-dot = 1 per d across the box, layer by layer.
     std::size_t mean_flow = 0;
@@ -168,7 +168,7 @@ TEST_F(Camera, BadCameraKeysAreRefusedNamingThem) {
         const fs::path toml = dir_ / (c.name + ".toml");
         std::ofstream(toml) << config(c.camera);
         std::string err;
-        EXPECT_EQ(run_status(std::string(EDSIM_BINARY) + " run -q " + toml.string() + " -o " + (dir_ / (c.name + ".h5")).string(), &err), 2)
+        EXPECT_EQ(run_status(std::string(EDSIM_BINARY) + " run -q " + toml.string() + " -o " + (dir_ / (c.name + ".h5")).string(), dir_, &err), 2)
             << c.name << ": " << err;
         EXPECT_NE(err.find(c.message), std::string::npos) << c.name << ": " << err;
         EXPECT_FALSE(fs::exists(dir_ / (c.name + ".h5"))) << c.name;

@@ -16,6 +16,7 @@
 #include <span>
 #include <sstream>
 
+#include "command.hpp"
 #include "crystallisation.hpp"
 #include "damage_hdf5.hpp"
 #include "h5file.hpp"
@@ -30,17 +31,7 @@ namespace {
 
 fs::path suite_dir;  // the suite's own temporary directory (mkdtemp), where stderr is captured too
 
-int run_status(const std::string& command, std::string* err = nullptr) {
-    const fs::path err_file = suite_dir / "stderr.txt";
-    const int raw = std::system((command + " 2> " + err_file.string()).c_str());
-    if (err) {
-        std::ifstream in(err_file);
-        std::stringstream s;
-        s << in.rdbuf();
-        *err = s.str();
-    }
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
+int run_status(const std::string& command, std::string* err = nullptr) { return test::run_status(command, suite_dir, err); }
 
 // The output read back with the analysis' own table reader, addressed by column name.
 struct Rows {

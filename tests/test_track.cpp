@@ -73,7 +73,7 @@ protected:
         return dir_ / name;
     }
     int track(const std::string& arguments, std::string* err = nullptr) {
-        return run_status("timeout 20 " + std::string(EDSTAT_BINARY) + " track " + arguments, err);
+        return run_status("timeout 20 " + std::string(EDSTAT_BINARY) + " track " + arguments, dir_, err);
     }
     double at(const analysis::ReadTable& t, std::size_t row, const std::string& column) {
         for (std::size_t c = 0; c < t.columns.size(); ++c)
