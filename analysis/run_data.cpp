@@ -184,7 +184,7 @@ RunParameters read_parameters(const std::string& path) {
         const std::string config = h5::read_string(file, "/parameters/config");
         run.state = parse_state_point(config, path);
         run.protocol = parse_run_protocol(config, path);
-        const std::vector<double> edges = h5::read_doubles(file, "/particles/all/box/edges/value");
+        const std::vector<double> edges = h5::read_doubles_row(file, "/particles/all/box/edges/value", 0);  // the first frame's
         if (edges.size() < 9 || !(edges[0] > 0.0))
             throw InputError(path + ": /particles/all/box/edges/value holds no positive box edge");
         run.box_length = edges[0];

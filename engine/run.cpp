@@ -262,7 +262,6 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     // image · box edges) with its centroid noise, and, which it cannot see, the true velocities.
     auto record_camera = [&](double t) {
         const std::int64_t frame = static_cast<std::int64_t>(run.camera.times.size());
-        if (frame >= config.camera_frames) return;
         run.camera.times.push_back(t);
         const double L = box_length, shift = sim.unwrapped_offset(t);
         for (int id = 0; id < n; ++id) {
@@ -280,22 +279,25 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
             run.camera.velocities.push_back(v);
         }
     };
+    // Each kind observes every `interval` from the start of production, at most `limit` times.
     struct Observation {
         bool active;
         double interval;
         std::function<void(double)> observe;
+        std::int64_t limit = std::numeric_limits<std::int64_t>::max();
     };
     const Observation observations[4] = {{correlator.has_value(), config.interval, sample},
                                          {true, config.thermo_interval, record_thermo},
                                          {true, config.snapshot_interval, record_frame},
-                                         {config.camera_frames > 0, config.camera_interval, record_camera}};
+                                         {config.camera_frames > 0, config.camera_interval, record_camera, config.camera_frames}};
     while (sim.counters().collisions < target) {
         const double next_event = sim.next_event_time();
         for (int kind = 0; kind < 4; ++kind) {
             const Observation& o = observations[kind];
-            if (!o.active || (kind == 3 && static_cast<std::int64_t>(run.camera.times.size()) >= config.camera_frames)) continue;
+            if (!o.active) continue;
             std::int64_t& count = observed[kind];
-            for (double t = t0 + count * o.interval; t <= next_event; t = t0 + ++count * o.interval) o.observe(t);
+            for (double t = t0 + count * o.interval; count < o.limit && t <= next_event; t = t0 + ++count * o.interval)
+                o.observe(t);
         }
         sim.step();
         // Before after_steps(), which may save a checkpoint: a resumed run must not lose this record.

@@ -19,12 +19,23 @@ add_executable(physics_tests test_oracle.cpp test_conservation.cpp test_equation
 target_link_libraries(physics_tests PRIVATE engine brute_force_oracle analysis GTest::gtest_main)
 gtest_discover_tests(physics_tests PROPERTIES LABELS physics DISCOVERY_TIMEOUT 30)
 
+# A GoogleTest executable that runs the project's binaries as a user would: each of BINARIES
+# (edsim, edstat, edpreset) is passed to it as NAME_BINARY, built first, and its tests get LABEL
+# (and PROPERTIES, e.g. TIMEOUT).
+function(binary_tests name label)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES;BINARIES;PROPERTIES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest_main)
+  foreach(binary IN LISTS T_BINARIES)
+    string(TOUPPER ${binary} upper)
+    target_compile_definitions(${name} PRIVATE ${upper}_BINARY="$<TARGET_FILE:${binary}>")
+  endforeach()
+  add_dependencies(${name} ${T_BINARIES})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ${T_PROPERTIES})
+endfunction()
+
 # Pipeline tests: the command-line contract, run as a user would.
-add_executable(cli_tests test_cli.cpp)
-target_link_libraries(cli_tests PRIVATE common GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>")
-add_dependencies(cli_tests edsim)
-gtest_discover_tests(cli_tests PROPERTIES LABELS pipeline)
+binary_tests(cli_tests pipeline SOURCES test_cli.cpp LIBRARIES common BINARIES edsim)
 # start = "file": restarts from run files, XYZ and H5MD files of other programs, and every refusal.
 add_executable(start_file_tests test_start_file.cpp)
 target_link_libraries(start_file_tests PRIVATE engine common GTest::gtest_main)
@@ -57,35 +68,15 @@ add_executable(analysis_tests test_analysis.cpp test_solid_order.cpp)
 target_link_libraries(analysis_tests PRIVATE analysis PkgConfig::GSL GTest::gtest_main)
 gtest_discover_tests(analysis_tests PROPERTIES LABELS unit)
 # edstat track on hand-made track tables with known answers, and on bad ones.
-add_executable(edstat_track_tests test_track.cpp)
-target_link_libraries(edstat_track_tests PRIVATE analysis GTest::gtest_main)
-target_compile_definitions(edstat_track_tests PRIVATE EDSTAT_BINARY="$<TARGET_FILE:edstat>")
-add_dependencies(edstat_track_tests edstat)
-gtest_discover_tests(edstat_track_tests PROPERTIES LABELS unit)
+binary_tests(edstat_track_tests unit SOURCES test_track.cpp LIBRARIES analysis BINARIES edstat)
 # edsim's virtual camera, and edstat track on its run files.
-add_executable(camera_tests test_camera.cpp)
-target_link_libraries(camera_tests PRIVATE analysis GTest::gtest_main)
-target_compile_definitions(camera_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
-add_dependencies(camera_tests edsim edstat)
-gtest_discover_tests(camera_tests PROPERTIES LABELS pipeline)
-add_executable(edstat_tests test_edstat.cpp)
-target_link_libraries(edstat_tests PRIVATE analysis GTest::gtest_main)
-target_compile_definitions(edstat_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
-add_dependencies(edstat_tests edsim edstat)
-gtest_discover_tests(edstat_tests PROPERTIES LABELS pipeline)
+binary_tests(camera_tests pipeline SOURCES test_camera.cpp LIBRARIES analysis BINARIES edsim edstat)
+binary_tests(edstat_tests pipeline SOURCES test_edstat.cpp LIBRARIES analysis BINARIES edsim edstat)
 # A sheared run through edsim and edstat against what the test recomputes from its snapshots and
 # from the same trajectory re-run through the engine's interface.
-add_executable(edstat_shear_tests test_edstat_shear.cpp)
-target_link_libraries(edstat_shear_tests PRIVATE engine analysis common GTest::gtest_main)
-target_compile_definitions(edstat_shear_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
-add_dependencies(edstat_shear_tests edsim edstat)
-gtest_discover_tests(edstat_shear_tests PROPERTIES LABELS pipeline)
+binary_tests(edstat_shear_tests pipeline SOURCES test_edstat_shear.cpp LIBRARIES engine analysis common BINARIES edsim edstat)
 # The fuzzer of damaged run files and tables for edstat (seconds).
-add_executable(edstat_fuzz_tests test_edstat_fuzz.cpp)
-target_link_libraries(edstat_fuzz_tests PRIVATE common GTest::gtest_main)
-target_compile_definitions(edstat_fuzz_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>" EDSTAT_BINARY="$<TARGET_FILE:edstat>")
-add_dependencies(edstat_fuzz_tests edsim edstat)
-gtest_discover_tests(edstat_fuzz_tests PROPERTIES LABELS robustness TIMEOUT 120)
+binary_tests(edstat_fuzz_tests robustness SOURCES test_edstat_fuzz.cpp LIBRARIES common BINARIES edsim edstat PROPERTIES TIMEOUT 120)
 
 # edpreset against hostile and mistaken presets: the binary run as make runs it.
 add_executable(preset_cli_tests test_preset_cli.cpp)
@@ -111,11 +102,7 @@ foreach(case study time-limit)
 endforeach()
 
 # Robustness: bad input, full disks, kills and concurrent writers, as a hostile user would try them.
-add_executable(edsim_robustness_tests test_edsim_robustness.cpp)
-target_link_libraries(edsim_robustness_tests PRIVATE engine GTest::gtest_main)
-target_compile_definitions(edsim_robustness_tests PRIVATE EDSIM_BINARY="$<TARGET_FILE:edsim>")
-add_dependencies(edsim_robustness_tests edsim)
-gtest_discover_tests(edsim_robustness_tests PROPERTIES LABELS robustness)
+binary_tests(edsim_robustness_tests robustness SOURCES test_edsim_robustness.cpp LIBRARIES engine BINARIES edsim)
 
 # A checkpoint made from an earlier config is dropped by the Makefile's run rule, not resumed.
 add_test(NAME study_checkpoint-config
