@@ -2,8 +2,8 @@
 // layout, the neighbour lists, the sheared boundary's shift, the observables and the checkpoint
 // transfer have files of their own): constants of the dynamics, small helpers, and the members
 // that every one of them inlines (a sphere's position, its flight integrals). Not part of the
-// engine's interface: only engine/simulation*.cpp, neighbour_lists.cpp and sheared_boundary.cpp
-// include it.
+// engine's interface: only engine/simulation*.cpp, neighbour_lists.cpp, sheared_boundary.cpp and
+// channel.cpp include it.
 #pragma once
 
 #include <algorithm>

@@ -14,7 +14,7 @@ gtest_discover_tests(unit_tests PROPERTIES LABELS unit)
 # Physics tests: small systems, statistical tolerances stated beside each assertion.
 add_executable(physics_tests test_oracle.cpp test_conservation.cpp test_equation_of_state.cpp test_cooling.cpp
   test_shear.cpp test_robustness.cpp test_observers.cpp test_compressed_start.cpp test_checkpoint.cpp
-  test_independent_oracle.cpp test_crystallisation_watch.cpp)
+  test_independent_oracle.cpp test_crystallisation_watch.cpp test_channel.cpp)
 # (analysis only for its Q6, to judge the compressed start's structure)
 target_link_libraries(physics_tests PRIVATE engine brute_force_oracle analysis GTest::gtest_main)
 gtest_discover_tests(physics_tests PROPERTIES LABELS physics DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,193 @@
+// The wall-bounded scene (engine/channel.hpp) in whole systems: every collision of random small
+// channels (free pairs, beads, plate and wall; with and without gravity) against a brute-force
+// search over every pair, bead and image; the balances of energy and momentum to round-off; a
+// saved state that continues bit for bit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "channel.hpp"
+#include "kernels.hpp"
+#include "wall_kernels.hpp"
+
+namespace {
+
+using edmd::Channel;
+using edmd::ChannelStep;
+using edmd::Vec3;
+
+// A random channel of edge L and width H: beads placed at random with centres in y < 1, free
+// spheres at random (none overlapping another or a bead, periodic in x and z), Gaussian velocities.
+struct RandomChannel {
+    edmd::ChannelScene scene;
+    std::vector<Vec3> positions, velocities;
+};
+
+double periodic_distance(Vec3 a, Vec3 b, double L) {
+    Vec3 d = a - b;
+    d.x -= L * std::round(d.x / L);
+    d.z -= L * std::round(d.z / L);
+    return edmd::norm(d);
+}
+
+RandomChannel random_channel(unsigned seed, double L, double H, int beads, int spheres, double gravity) {
+    std::mt19937_64 random(seed);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    RandomChannel out;
+    out.scene.length = L;
+    out.scene.width = H;
+    out.scene.gravity = gravity;
+    for (int tries = 0; static_cast<int>(out.scene.beads.size()) < beads && tries < 100000; ++tries)
+        out.scene.beads.push_back({L * unit(random), unit(random), L * unit(random)});
+    for (int tries = 0; static_cast<int>(out.positions.size()) < spheres && tries < 100000; ++tries) {
+        const Vec3 r{L * unit(random), 0.5 + (H - 1.0) * unit(random), L * unit(random)};
+        bool clear = true;
+        for (const Vec3& b : out.scene.beads) clear = clear && periodic_distance(r, b, L) > 1.0;
+        for (const Vec3& q : out.positions) clear = clear && periodic_distance(r, q, L) > 1.0;
+        if (!clear) continue;
+        out.positions.push_back(r);
+        out.velocities.push_back({gauss(random), gauss(random), gauss(random)});
+    }
+    return out;
+}
+
+// Every collision possible from the state at `now`, by brute force: each free pair and each
+// sphere with each bead in all nine images across x and z, and the flat walls.
+struct Candidate {
+    double time;
+    ChannelStep::Kind kind;
+    int sphere, partner;
+};
+
+std::vector<Candidate> brute_force(const Channel& sim, double now) {
+    const auto& scene = sim.scene();
+    const double L = scene.length;
+    const Vec3 gravity{scene.gravity, 0.0, 0.0};
+    std::vector<Candidate> out;
+    for (int i = 0; i < sim.size(); ++i) {
+        const Vec3 ri = sim.position_at(i, now), vi = sim.velocity_at(i, now);
+        for (int sx = -1; sx <= 1; ++sx)
+            for (int sz = -1; sz <= 1; ++sz) {
+                const Vec3 shift{sx * L, 0.0, sz * L};
+                for (int j = i + 1; j < sim.size(); ++j) {
+                    const double t = edmd::predict_collision(sim.position_at(j, now) + shift - ri,
+                                                             sim.velocity_at(j, now) - vi);
+                    if (std::isfinite(t)) out.push_back({now + t, ChannelStep::pair, i, j});
+                }
+                for (std::size_t b = 0; b < scene.beads.size(); ++b) {
+                    const double t = edmd::predict_fixed_contact(ri - (scene.beads[b] + shift), vi, gravity, edmd::never);
+                    if (std::isfinite(t)) out.push_back({now + t, ChannelStep::bead, i, static_cast<int>(b)});
+                }
+            }
+        if (vi.y < 0.0) out.push_back({now + std::max(0.0, (ri.y - 0.5) / -vi.y), ChannelStep::plate, i, -1});
+        if (vi.y > 0.0)
+            out.push_back({now + std::max(0.0, (scene.width - 0.5 - ri.y) / vi.y), ChannelStep::wall, i, -1});
+    }
+    return out;
+}
+
+bool is_collision(ChannelStep::Kind kind) {
+    return kind == ChannelStep::pair || kind == ChannelStep::bead || kind == ChannelStep::plate ||
+           kind == ChannelStep::wall;
+}
+
+// Runs `collisions` collisions; before each, the brute force's earliest collision must be the
+// one the engine then makes, at the same time (1e-9 τ: round-off of predictions made at
+// different instants along the same flights).
+void check_against_brute_force(const RandomChannel& start, double restitution, int collisions) {
+    edmd::CollisionRule rule;
+    rule.restitution = restitution;
+    Channel sim(start.scene, rule, start.positions, start.velocities);
+    int kinds_seen[6] = {};
+    for (int c = 0; c < collisions; ++c) {
+        const double now = sim.time();
+        const std::vector<Candidate> candidates = brute_force(sim, now);
+        ASSERT_FALSE(candidates.empty());
+        double earliest = edmd::never;
+        for (const Candidate& k : candidates) earliest = std::min(earliest, k.time);
+        ChannelStep done{};
+        do done = sim.step();
+        while (!is_collision(done.kind));
+        ++kinds_seen[done.kind];
+        ASSERT_NEAR(done.time, earliest, 1e-9) << "collision " << c << " at t = " << now;
+        bool listed = false;
+        for (const Candidate& k : candidates) {
+            const bool same = k.kind == done.kind &&
+                              ((k.sphere == done.sphere && k.partner == done.partner) ||
+                               (k.kind == ChannelStep::pair && k.sphere == done.partner && k.partner == done.sphere));
+            listed = listed || (same && std::fabs(k.time - earliest) < 1e-9);
+        }
+        ASSERT_TRUE(listed) << "collision " << c << ": the engine's partners are not the brute force's";
+    }
+    EXPECT_EQ(sim.counters().overlaps, 0);
+    // Every kind of collision was met, so each was checked.
+    EXPECT_GT(kinds_seen[ChannelStep::pair], 0);
+    EXPECT_GT(kinds_seen[ChannelStep::bead], 0);
+    EXPECT_GT(kinds_seen[ChannelStep::plate] + kinds_seen[ChannelStep::wall], 0);
+}
+
+TEST(Channel, EveryCollisionIsTheBruteForcesUnderGravity) {
+    check_against_brute_force(random_channel(1, 4.0, 5.0, 14, 30, 1.0), 0.9, 3000);
+}
+
+TEST(Channel, EveryCollisionIsTheBruteForcesUnderStrongGravityInANarrowChannel) {
+    // Gravity 20 d/τ²: the flights bend within a cell, and many spheres graze the beads.
+    check_against_brute_force(random_channel(2, 3.0, 3.5, 8, 8, 20.0), 0.8, 3000);
+}
+
+TEST(Channel, EveryCollisionIsTheBruteForcesWithoutGravity) {
+    check_against_brute_force(random_channel(3, 5.0, 4.0, 20, 30, 0.0), 1.0, 3000);
+}
+
+// E(t) − E(t0) = W_gravity − D and P(t) − P(t0) = N g t e_x − Σ impulses of the walls, both to
+// round-off: every joule and every unit of momentum is booked.
+TEST(Channel, EnergyAndMomentumBalancesCloseToRoundOff) {
+    const RandomChannel start = random_channel(4, 5.0, 6.0, 22, 60, 2.0);
+    edmd::CollisionRule rule;
+    rule.restitution = 0.85;
+    Channel sim(start.scene, rule, start.positions, start.velocities);
+    sim.run_collisions(2000);
+    sim.begin_averaging();
+    const double t0 = sim.time(), e0 = sim.kinetic_energy_at(t0);
+    const Vec3 p0 = sim.momentum_at(t0);
+    sim.run_collisions(50000);
+    const double t = sim.time() + 0.01;  // inside a flight: the sums are completed to it
+    const edmd::ChannelSums sums = sim.sums_at(t);
+    ASSERT_GT(sums.dissipated, 0.0);
+    ASSERT_GT(sums.gravity_work, 0.0);
+    const double energy_error = sim.kinetic_energy_at(t) - e0 - (sums.gravity_work - sums.dissipated);
+    EXPECT_LT(std::fabs(energy_error), 1e-10 * (e0 + sums.gravity_work + sums.dissipated));
+    const Vec3 weight_impulse{sim.size() * start.scene.gravity * (t - t0), 0.0, 0.0};
+    const Vec3 p = sim.momentum_at(t);
+    const Vec3 booked = weight_impulse - sums.bead_impulse - sums.plate_impulse - sums.wall_impulse;
+    const double scale = edmd::norm(weight_impulse) + std::fabs(sums.plate_impulse.y) + std::fabs(sums.wall_impulse.y);
+    for (int a = 0; a < 3; ++a) EXPECT_LT(std::fabs(p[a] - p0[a] - booked[a]), 1e-10 * scale) << "axis " << a;
+    EXPECT_EQ(sums.plate_impulse.x, 0.0);  // flat smooth walls take no momentum along the flow
+    EXPECT_EQ(sums.wall_impulse.x, 0.0);
+}
+
+TEST(Channel, ASavedStateContinuesBitForBit) {
+    const RandomChannel start = random_channel(5, 4.0, 5.0, 14, 30, 1.0);
+    edmd::CollisionRule rule;
+    rule.restitution = 0.9;
+    Channel straight(start.scene, rule, start.positions, start.velocities);
+    straight.run_collisions(5000);
+    edmd::StateWriter out;
+    straight.save(out);
+    Channel resumed(start.scene, rule, start.positions, start.velocities);
+    edmd::StateReader in(out.bytes());
+    resumed.restore(in);
+    EXPECT_TRUE(in.done());
+    straight.run_collisions(5000);
+    resumed.run_collisions(5000);
+    ASSERT_EQ(straight.time(), resumed.time());
+    for (int i = 0; i < straight.size(); ++i) {
+        const Vec3 a = straight.continuous_position_at(i, straight.time()), b = resumed.continuous_position_at(i, straight.time());
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(a[k], b[k]) << "sphere " << i;
+    }
+}
+
+}  // namespace
