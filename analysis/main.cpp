@@ -21,6 +21,7 @@
 #include "parameters_table.hpp"
 #include "summary_table.hpp"
 #include "track_analysis.hpp"
+#include "channel_balance.hpp"
 #include "table_reader.hpp"
 #include "tools_version.hpp"
 
@@ -38,8 +39,15 @@ struct Options {
     bool fit_abs = false;
     analysis::FitWindowOptions window;
     analysis::PoolOptions pool;
-    analysis::TrackOptions track;
+    analysis::TrackOptions track = [] {
+        analysis::TrackOptions t;
+        t.box = -1.0;  // not given: the tables' own period, if they have one
+        return t;
+    }();
+    double track_noise = 0.0;
+    std::int64_t track_noise_seed = 1;
     std::string jackknife = "blocks";
+    int balance_blocks = 10;
 };
 
 void add_run_commands(CLI::App& app, Options& o) {
@@ -47,7 +55,9 @@ void add_run_commands(CLI::App& app, Options& o) {
         {"vacf", "velocity autocorrelation psi_ij(t) with errors; run files of one state point are pooled"},
         {"msd", "affine-free mean squared displacement with errors and slopes; runs of one state point are pooled"},
         {"summary", "one row per run: T, pressure tensor, Z, collision rate, D, Q6, overlaps, speed"},
-        {"q6", "planar q6 in the vorticity and shear planes with the noise floor, global Q6, crystal fraction"}};
+        {"q6", "planar q6 in the vorticity and shear planes with the noise floor, global Q6, crystal fraction"},
+        {"balance", "one row per channel run: the rough wall's shear force against the weight, dissipation against "
+                    "gravity's power, over blocks of production"}};
     for (const auto& [name, help] : commands) {
         CLI::App* sub = app.add_subcommand(name, help);
         sub->add_option("runs", o.inputs, "run files")->required();
@@ -87,7 +97,15 @@ void add_track_command(CLI::App& app, Options& o) {
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
     track->add_option("--blocks", o.track.blocks, "blocks of frames for the jackknife (default 10)")->check(CLI::Range(2, 1000));
     track->add_option("--box", o.track.box, "x and z periodic of this length (d): adds each layer's planar q6 in the "
-                                            "vorticity plane (default 0: none)")->check(CLI::NonNegativeNumber);
+                                            "vorticity plane (default: an edsim channel's own length, else 0: none)")
+        ->check(CLI::NonNegativeNumber);
+    track->add_option("--velocity-frames", o.track.velocity_frames,
+                      "every layer's displacement interval in frames, instead of the travel rule (a flow without mean "
+                      "motion; default 0: the rule)")->check(CLI::Range(0, 1 << 30));
+    track->add_option("--noise", o.track_noise, "add a tracking camera's Gaussian centroid noise of this standard "
+                                                "deviation (d) to every coordinate (default 0: none)")
+        ->check(CLI::Range(0.0, 0.5));
+    track->add_option("--noise-seed", o.track_noise_seed, "the seed of --noise (default 1)");
     track->add_option("--q6-every", o.track.q6_every, "with --box: q6 from every k-th frame (default 10)")
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
 }
@@ -95,7 +113,16 @@ void add_track_command(CLI::App& app, Options& o) {
 void run_track(const Options& o) {
     std::vector<analysis::TrackTable> tables;
     for (const std::string& path : o.inputs) tables.push_back(analysis::read_track_table(path));
-    const analysis::TrackTables t = analysis::track_tables(tables, o.track, o.command);
+    if (o.track_noise > 0.0)
+        for (auto& table : tables) analysis::add_centroid_noise(table, o.track_noise, o.track_noise_seed);
+    analysis::TrackOptions options = o.track;
+    // An edsim channel knows its period: its planar q6 needs no --box (other tables keep 0, none).
+    if (options.box < 0.0) {
+        options.box = tables.front().periodic_length;
+        for (const auto& table : tables)
+            if (table.periodic_length != options.box) options.box = 0.0;
+    }
+    const analysis::TrackTables t = analysis::track_tables(tables, options, o.command);
     std::vector<std::pair<std::string, analysis::Table>> named = {
         {"profile.tsv", t.profile}, {"density.tsv", t.density}, {"layers.tsv", t.layers}};
     for (std::size_t k = 0; k < t.psi.size(); ++k) {
@@ -103,6 +130,10 @@ void run_track(const Options& o) {
         named.emplace_back("msd-layer-" + std::to_string(k) + ".tsv", t.msd[k]);
     }
     analysis::write_table_folder(o.output, named);
+}
+
+void run_balance(const Options& o) {
+    analysis::write_table(o.output, analysis::channel_balance_table(o.inputs, o.balance_blocks, o.command));
 }
 
 void add_fit_command(CLI::App& app, Options& o) {
@@ -213,6 +244,8 @@ int main(int argc, char** argv) {
     add_run_commands(app, o);
     add_fit_command(app, o);
     add_track_command(app, o);
+    app.get_subcommand("balance")->add_option("--blocks", o.balance_blocks, "blocks of production for the errors (default 10)")
+        ->check(CLI::Range(2, 100000));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -234,6 +267,7 @@ int main(int argc, char** argv) {
         if (fit) run_fit(o);
         else if (track) run_track(o);
         else if (app.got_subcommand("q6")) run_q6(o);
+        else if (app.got_subcommand("balance")) run_balance(o);
         else run_reduction(o, app.got_subcommand("vacf"), app.got_subcommand("msd"));
     } catch (const analysis::InputError& e) {
         return fail(common::exit_status::bad_input, e.what());

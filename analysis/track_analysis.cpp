@@ -1,5 +1,7 @@
 #include "track_analysis.hpp"
 
+#include "camera_noise.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -258,7 +260,8 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
     const double dt = all.front().frame_interval;
     const bool truth = std::all_of(all.begin(), all.end(), [](const Tracks& t) { return t.has_velocity; });
     // No mean flow (or an unknown one): the longest interval the lags allow.
-    const double frames = std::fabs(mean_flow) > 0.0 ? o.travel / std::fabs(mean_flow) / dt : static_cast<double>(o.max_lag);
+    double frames = std::fabs(mean_flow) > 0.0 ? o.travel / std::fabs(mean_flow) / dt : static_cast<double>(o.max_lag);
+    if (o.velocity_frames > 0) frames = o.velocity_frames;
     out.frames_per_velocity = static_cast<int>(std::llround(std::clamp(frames, 1.0, static_cast<double>(o.max_lag))));
     const int n = out.frames_per_velocity;
     const std::size_t lags = static_cast<std::size_t>(o.max_lag) + 1;
@@ -424,6 +427,15 @@ TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTab
                       const std::string& command);
 
 }  // namespace
+
+void add_centroid_noise(TrackTable& table, double sigma, std::int64_t seed) {
+    for (std::size_t r = 0; r < table.size(); ++r) {
+        const int id = static_cast<int>(table.particle[r]);
+        table.x[r] += sigma * common::camera_noise(seed, table.frame[r], id, 0);
+        table.y[r] += sigma * common::camera_noise(seed, table.frame[r], id, 1);
+        table.z[r] += sigma * common::camera_noise(seed, table.frame[r], id, 2);
+    }
+}
 
 TrackTables track_tables(const std::vector<TrackTable>& tables, const TrackOptions& o, const std::string& command) {
     if (!(o.layer_width > 0.0) || o.layers < 1 || !(o.travel > 0.0) || !(o.profile_bin > 0.0) || !(o.density_bin > 0.0) ||

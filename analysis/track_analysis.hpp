@@ -33,7 +33,14 @@ struct TrackOptions {
     // length `box` (a simulation's); 0 = not computed. Every q6_every-th frame is used.
     double box = 0.0;
     std::int64_t q6_every = 10;
+    // > 0: every layer's displacement interval, in frames, instead of the travel rule (a flow without
+    // mean motion, where the rule has no interval to give).
+    int velocity_frames = 0;
 };
+
+// Adds a tracking camera's centroid noise to every centre of `table` (common/camera_noise.hpp):
+// Gaussian of standard deviation `sigma` on each coordinate, drawn from (seed, frame, particle).
+void add_centroid_noise(TrackTable& table, double sigma, std::int64_t seed);
 
 struct TrackTables {
     Table profile, density, layers;

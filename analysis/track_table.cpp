@@ -116,6 +116,7 @@ TrackTable read_hdf5(const std::string& path) {
             if (h5::exists(file, group + name)) names.emplace_back(name);
         check_columns(names, path, table.has_velocity);
         table.frame = h5::read_int64s(file, group + "frame");
+        if (h5::exists(file, "/results/channel/length")) table.periodic_length = h5::read_doubles(file, "/results/channel/length").at(0);
         table.particle = h5::read_int64s(file, group + "particle");
         std::vector<double>* columns[] = {&table.t, &table.x, &table.y, &table.z, &table.vx, &table.vy, &table.vz};
         const char* column_names[] = {"t", "x", "y", "z", "vx", "vy", "vz"};

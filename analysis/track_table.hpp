@@ -23,6 +23,8 @@ struct TrackTable {
     std::vector<double> t, x, y, z, vx, vy, vz;
     std::vector<std::size_t> line;  // CSV: each row's line in the file (for messages; empty for HDF5)
     double frame_interval = 0.0;  // Δt (0 for a single frame)
+    // An edsim channel's run file: x and z are periodic with this length (/results/channel/length); 0 otherwise.
+    double periodic_length = 0.0;
     std::size_t size() const { return frame.size(); }
 };
 

@@ -15,6 +15,7 @@
 // (wall_kernels.hpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -54,17 +55,18 @@ struct ChannelStep {
     int sphere, partner;
 };
 
-// The channel cut from a periodic box of edge L (a compressed start): x and z keep the box's
-// periodicity; the spheres with centres below y = 1 become the rough wall's beads (rough = true) or
-// are removed (rough = false: a smooth plate), and those above y = L − ½ are removed, so that no
-// free sphere touches the flat wall. `kept` names each free sphere's index in the box.
+// The channel cut from a periodic box of edge L (an fcc or compressed start): x and z keep the
+// box's periodicity. rough: a random monolayer of beads resting on the plate (centres at y = ½,
+// drawn from `seed` by random sequential addition), and the box's spheres with 1 <= y <= L − 1,
+// lifted by ½; smooth: no beads, the box's spheres with ½ <= y <= L − ½. `kept` names each free
+// sphere's index in the box.
 struct ChannelStart {
     ChannelScene scene;
     std::vector<Vec3> positions, velocities;
     std::vector<int> kept;
 };
 ChannelStart cut_channel(const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities, double box_length,
-                         bool rough, double gravity);
+                         bool rough, double gravity, unsigned long seed);
 
 class Channel {
 public:
@@ -85,6 +87,7 @@ public:
     Vec3 position_at(int i, double t) const;
     Vec3 continuous_position_at(int i, double t) const;
     Vec3 velocity_at(int i, double t) const;
+    std::array<std::int32_t, 2> image(int i) const { return images_[static_cast<std::size_t>(i)]; }  // boxes crossed in x, z
     double kinetic_energy_at(double t) const;  // ½ Σ |v|², lab frame
     Vec3 momentum_at(double t) const;          // Σ v
 

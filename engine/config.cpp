@@ -32,6 +32,7 @@ struct KeySpec {
     const char* free_text = nullptr;   // a text key without choices: what it may hold, for `edsim keys`
     bool file_start_only = false;      // a key of start = "file", refused and left out of the text otherwise
     bool camera_only = false;          // a key of the virtual camera, left out of the text while camera_frames = 0
+    bool channel_only = false;         // a key of the channel scene, refused and left out of the text otherwise
 };
 
 constexpr double inf = std::numeric_limits<double>::infinity();
@@ -98,6 +99,12 @@ const std::vector<KeySpec>& specs() {
          &RunConfig::camera_interval, 0, inf, true, true, {}, nullptr, false, true},
         {"sample", "camera_noise", "d", "camera_frames > 0: the standard deviation of the Gaussian noise on each coordinate of a camera frame's centres (a tracking experiment's accuracy, d/20 in the paper's); the true velocities stay exact",
          &RunConfig::camera_noise, 0, 0.5, false, false, {}, nullptr, false, true},
+        {"scene", "geometry", "-", "periodic = the cubic periodic box (Lees-Edwards under shear); channel = the experiment's scene (engine/channel.hpp): the start's box of edge L with walls across y, a plate at y = 0 and a flat smooth wall at y = L, x and z periodic, gravity along x; rough_wall = beads: a random monolayer of fixed beads on the plate (seed + 1) and the start's spheres with 1 <= y <= L - 1 lifted by d/2; smooth: the start's spheres with d/2 <= y <= L - d/2",
+         &RunConfig::geometry, 0, 0, false, false, {"periodic", "channel"}, nullptr, false, false, true},
+        {"scene", "gravity", "d/tau^2", "geometry = channel: the acceleration along x, the flow direction; 0 = none (between smooth walls gravity only carries the whole along: it drops out of every relative motion)",
+         &RunConfig::gravity, 0, 1000, false, false, {}, nullptr, false, false, true},
+        {"scene", "rough_wall", "-", "geometry = channel: beads = the plate carries a rough layer of fixed beads of diameter d; smooth = a flat smooth plate (no shear: the unsheared counterpart)",
+         &RunConfig::rough_wall, 0, 0, false, false, {"beads", "smooth"}, nullptr, false, false, true},
     };
     return table;
 }
@@ -358,6 +365,17 @@ void validate(const RunConfig& config, const std::string& source) {
                          std::to_string(config.particles) + " spheres is " + format_real(camera_bytes / (1 << 30)) +
                          " GiB; at most 2 GiB: camera_frames <= " +
                          std::to_string(static_cast<std::int64_t>(most_camera_bytes / (bytes_per_row * static_cast<double>(config.particles)))));
+    if (config.geometry == "channel") {
+        auto refuse = [&](bool bad, const std::string& what) {
+            if (bad) fail(source, what + " is not allowed with [scene] geometry = \"channel\"");
+        };
+        refuse(config.start == "file", "[system] start = \"file\" (the channel is cut from an fcc or compressed start)");
+        refuse(config.shear_rate != 0.0, "[dynamics] shear_rate = " + format_real(config.shear_rate) +
+                                             " (the channel is sheared by gravity and its rough wall; 0 is allowed)");
+        refuse(config.correlator != "off", "[sample] correlator = \"" + config.correlator +
+                                               "\" (the channel's psi comes from its camera through edstat track; \"off\" is allowed)");
+        refuse(config.neighbours == "lists", "[run] neighbours = \"lists\" (the channel uses cells)");
+    }
     if (config.production_collisions() < config.blocks)
         fail(source, "[run] blocks = " + std::to_string(config.blocks) +
                          " is more than the production phase has collisions (" +
@@ -417,7 +435,7 @@ StatedConfig read_config_keys(const std::string& toml_text, const std::string& s
         bool known_section = false;
         for (const auto& spec : specs()) known_section = known_section || section == spec.section;
         if (!known_section || table == nullptr)
-            fail(source, "unknown section or key '" + section + "'; sections are [system], [dynamics], [run], [sample]");
+            fail(source, "unknown section or key '" + section + "'; sections are [system], [dynamics], [run], [sample], [scene]");
         for (const auto& [key, node] : *table) {
             const KeySpec* found = nullptr;
             for (const auto& spec : specs())
@@ -438,6 +456,10 @@ StatedConfig read_config_keys(const std::string& toml_text, const std::string& s
         for (const KeySpec* spec : stated)
             if (spec->camera_only && std::string(spec->name) != "camera_frames")
                 fail(source, key_name(*spec) + " is read only with [sample] camera_frames > 0 (the camera is off)");
+    if (config.geometry != "channel")
+        for (const KeySpec* spec : stated)
+            if (spec->channel_only && std::string(spec->name) != "geometry")
+                fail(source, key_name(*spec) + " is read only with [scene] geometry = \"channel\"");
     if (config.start != "file")
         for (const KeySpec* spec : stated)
             if (spec->file_start_only)
@@ -452,6 +474,7 @@ std::string config_text(const RunConfig& config) {
     for (const auto& spec : specs()) {
         if (spec.file_start_only && config.start != "file") continue;
         if (spec.camera_only && config.camera_frames == 0) continue;  // configs without the camera read as before it
+        if (spec.channel_only && config.geometry != "channel") continue;  // and periodic ones as before the channel
         if (section != spec.section) {
             section = spec.section;
             out += (out.empty() ? "" : "\n") + std::string("[") + section + "]\n";
@@ -467,7 +490,7 @@ const std::vector<KeyDoc>& config_keys() {
         const RunConfig defaults;
         for (const auto& spec : specs())
             out.push_back({spec.section, spec.name, spec.unit, value_text(defaults, spec), format_range(spec),
-                           spec.meaning, spec.file_start_only, spec.camera_only});
+                           spec.meaning, spec.file_start_only, spec.camera_only, spec.channel_only});
         return out;
     }();
     return docs;

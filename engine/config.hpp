@@ -49,6 +49,11 @@ struct RunConfig {
     std::int64_t camera_frames = 0;
     double camera_interval = 0.01;
     double camera_noise = 0.0;
+    // [scene] The experiment's channel (engine/channel.hpp) instead of the periodic box: the start's
+    // box with walls across y, gravity along x, a rough wall of fixed beads or a smooth plate.
+    std::string geometry = "periodic";
+    double gravity = 1.0;
+    std::string rough_wall = "beads";
 
     // Derived quantities, not keys.
     std::string start_file_path;  // start_file as found from the config's folder (set by parse_config)
@@ -71,6 +76,7 @@ struct KeyDoc {
     std::string section, name, unit, default_value, allowed, meaning;
     bool file_start_only = false;  // stated, and written in config_text, only with start = "file"
     bool camera_only = false;      // written in config_text only with camera_frames > 0
+    bool channel_only = false;     // stated, and written in config_text, only with geometry = "channel"
 };
 
 // The keys a config's TOML text states, each read and checked against its own range, and the names

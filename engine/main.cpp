@@ -57,9 +57,25 @@ void print_keys() {
 }
 
 void print_summary(const std::string& output_path, const edmd::RunConfig& config, const edmd::RunResult& run) {
-    const auto averages = edmd::production_averages(run);
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
+    if (run.channel) {
+        // The channel's steady state: the rough wall carries the weight of the free spheres.
+        const auto& record = *run.channel;
+        const double duration = run.final.time - run.production_start.time;
+        const double bead_force = record.sums.empty() ? 0.0 : record.sums.back().bead_impulse.x / (record.times.back() - run.production_start.time);
+        std::fprintf(stderr,
+                     "edsim: %s: channel of %zu free spheres, %zu beads, phi=%.4g e=%.4g g=%.4g: %lld collisions in %.2f s "
+                     "(%.3g /s), production %.4g tau, weight %.6g, rough wall's shear force %.6g, overlaps=%lld (max %.2g d), "
+                     "peak memory %ld KiB\n",
+                     output_path.c_str(), record.kept.size(), record.scene.beads.size(), config.packing_fraction,
+                     config.restitution, config.gravity, static_cast<long long>(run.counters.collisions), run.wall_seconds,
+                     static_cast<double>(run.counters.collisions) / run.wall_seconds, duration,
+                     static_cast<double>(record.kept.size()) * config.gravity, bead_force,
+                     static_cast<long long>(run.counters.overlaps), run.counters.max_overlap, usage.ru_maxrss);
+        return;
+    }
+    const auto averages = edmd::production_averages(run);
     std::fprintf(stderr,
                  "edsim: %s: N=%lld phi=%.4g e=%.4g shear=%.4g: %lld collisions in %.2f s (%.3g /s; production %.3g /s; "
                  "start %.2f s), T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB (correlator %.0f B per sphere)\n",

@@ -9,6 +9,8 @@
 #include <optional>
 
 #include "checkpoint.hpp"
+#include "run_schedule.hpp"
+#include "camera_noise.hpp"
 #include "initial_state.hpp"
 #include "version.hpp"
 #include "sha256.hpp"
@@ -37,38 +39,20 @@ Snapshot take_snapshot(const Simulation& sim, double t, bool particles) {
     return s;
 }
 
+void add_camera_frame(CameraFrames& camera, const RunConfig& config, double t, int n,
+                      const std::function<Vec3(int)>& position, const std::function<Vec3(int)>& velocity) {
+    const auto frame = static_cast<std::int64_t>(camera.times.size());
+    camera.times.push_back(t);
+    for (int id = 0; id < n; ++id) {
+        Vec3 r = position(id);
+        if (config.camera_noise > 0.0)
+            for (int axis = 0; axis < 3; ++axis) r[axis] += config.camera_noise * common::camera_noise(config.seed, frame, id, axis);
+        camera.positions.push_back(r);
+        camera.velocities.push_back(velocity(id));
+    }
+}
+
 namespace {
-
-// The camera's noise on coordinate `axis` of sphere `id` in frame `frame`: a standard normal number
-// drawn from a hash of the four (splitmix64, then Box–Muller), so that it needs no state, a resumed
-// run draws the same numbers, and the dynamics' random numbers are untouched.
-double camera_noise(std::int64_t seed, std::int64_t frame, int id, int axis) {
-    auto mix = [](std::uint64_t z) {
-        z += 0x9e3779b97f4a7c15ULL;
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-        return z ^ (z >> 31);
-    };
-    const std::uint64_t key = mix(mix(mix(static_cast<std::uint64_t>(seed)) ^ static_cast<std::uint64_t>(frame)) ^
-                                  (static_cast<std::uint64_t>(id) << 2 | static_cast<std::uint64_t>(axis)));
-    const double u1 = (static_cast<double>(key >> 11) + 0.5) / 9007199254740992.0;  // (0, 1)
-    const double u2 = static_cast<double>(mix(key) >> 11) / 9007199254740992.0;    // [0, 1)
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
-
-template <typename Archive, typename Snap>
-void transfer_snapshot(Archive& archive, Snap& s) {
-    archive.io(s.time);
-    archive.io(s.collisions);
-    archive.io(s.offset);
-    archive.io(s.unwrapped_offset);
-    archive.io(s.positions);
-    archive.io(s.velocities);
-    archive.io(s.images);
-    archive.io(s.kinetic_energy);
-    archive.io(s.momentum);
-    archive.io(s.fluctuating_momentum);
-}
 
 // The list of frames: its length, then each snapshot.
 void transfer_frames(StateWriter& out, const std::vector<Snapshot>& frames) {
@@ -88,6 +72,7 @@ void transfer_frames(StateReader& in, std::vector<Snapshot>& frames) {
 
 RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
                       const StartProgressFn& start_progress) {
+    if (config.geometry == "channel") return execute_channel_run(config, progress, checkpoints, start_progress);
     const auto started = std::chrono::steady_clock::now();
     double seconds_before = 0.0;  // wall time of the runs this one resumes
     const auto seconds = [&] {
@@ -172,35 +157,14 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         watch(sim.time());
     }
 
-    // Checkpoints fall on fixed collision counts, so an interrupted and an uninterrupted run pass
-    // through the same ones; progress is reported every few thousand collisions.
-    const std::int64_t every = static_cast<std::int64_t>(std::llround(config.checkpoint_interval * n));
-    const bool checkpointing = !checkpoints.path.empty() && every > 0;
-    std::int64_t next_checkpoint =
-        checkpointing ? (sim.counters().collisions / every + 1) * every : std::numeric_limits<std::int64_t>::max();
-    constexpr std::int64_t report_every = 1 << 16;
-    std::int64_t next_report = sim.counters().collisions + report_every;
-    auto after_steps = [&] {
-        const std::int64_t done = sim.counters().collisions;
-        if (progress && done >= next_report) {
-            progress(done, total, seconds());
-            next_report = done + report_every;
-        }
-        if (checkpointing && done >= next_checkpoint) {
-            save();
-            next_checkpoint += every;
-        }
-        if (checkpoints.stop_requested && *checkpoints.stop_requested) {
-            if (checkpoints.path.empty()) throw Interrupted("stopped on request");
-            save();
-            throw Interrupted("stopped on request; the state is saved in " + checkpoints.path);
-        }
-    };
+    CollisionMilestones milestones(checkpoints, std::llround(config.checkpoint_interval * n), sim.counters().collisions,
+                                   total, progress, seconds, save);
+    auto after_steps = [&] { milestones.reached(sim.counters().collisions); };
 
     const std::int64_t equilibrated = run.equilibration_collisions;
     while (sim.counters().collisions < equilibrated) {
         const std::int64_t now = sim.counters().collisions;
-        sim.run_collisions(std::min({report_every, equilibrated - now, next_checkpoint - now}));
+        sim.run_collisions(std::min(equilibrated - now, milestones.room(now)));
         after_steps();
     }
     if (!averaging) {
@@ -211,9 +175,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         production_started = seconds();
     }
 
-    // Observations at t0 + k·interval of each kind: every particle is extrapolated along its
-    // flight to the observation time, which leaves the particles, the calendar and so the collision
-    // sequence untouched.
+    // Observations at t0 + k·interval of each kind (run_schedule.hpp).
     const double t0 = run.production_start.time;
     const std::int64_t first = run.production_start.collisions, target = first + run.production_collisions;
     // The production block of a state `done` collisions into production (blocks − 1 is the last;
@@ -261,44 +223,31 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     // The virtual camera: what a tracking experiment sees, the continuous trajectories (position +
     // image · box edges) with its centroid noise, and, which it cannot see, the true velocities.
     auto record_camera = [&](double t) {
-        const std::int64_t frame = static_cast<std::int64_t>(run.camera.times.size());
-        run.camera.times.push_back(t);
         const double L = box_length, shift = sim.unwrapped_offset(t);
-        for (int id = 0; id < n; ++id) {
-            Vec3 r = sim.position_at(id, t);
-            const std::array<std::int32_t, 3> image = sim.image(id);
-            r.x += image[0] * L + image[1] * shift;
-            r.y += image[1] * L;
-            r.z += image[2] * L;
-            if (config.camera_noise > 0.0)
-                for (int axis = 0; axis < 3; ++axis) r[axis] += config.camera_noise * camera_noise(config.seed, frame, id, axis);
-            run.camera.positions.push_back(r);
-            // The continuous trajectory's velocity: each re-entry took ±γ̇L off the box copy's v_x.
-            Vec3 v = sim.velocity(id);
-            v.x += image[1] * sim.boundary().image_speed();
-            run.camera.velocities.push_back(v);
-        }
+        add_camera_frame(
+            run.camera, config, t, n,
+            [&](int id) {
+                Vec3 r = sim.position_at(id, t);
+                const std::array<std::int32_t, 3> image = sim.image(id);
+                r.x += image[0] * L + image[1] * shift;
+                r.y += image[1] * L;
+                r.z += image[2] * L;
+                return r;
+            },
+            [&](int id) {
+                // The continuous trajectory's velocity: each re-entry took ±γ̇L off the box copy's v_x.
+                Vec3 v = sim.velocity(id);
+                v.x += sim.image(id)[1] * sim.boundary().image_speed();
+                return v;
+            });
     };
-    // Each kind observes every `interval` from the start of production, at most `limit` times.
-    struct Observation {
-        bool active;
-        double interval;
-        std::function<void(double)> observe;
-        std::int64_t limit = std::numeric_limits<std::int64_t>::max();
-    };
-    const Observation observations[4] = {{correlator.has_value(), config.interval, sample},
-                                         {true, config.thermo_interval, record_thermo},
-                                         {true, config.snapshot_interval, record_frame},
-                                         {config.camera_frames > 0, config.camera_interval, record_camera, config.camera_frames}};
+    const std::array<Observation, 4> observations = {
+        Observation{correlator.has_value(), config.interval, sample},
+        Observation{true, config.thermo_interval, record_thermo},
+        Observation{true, config.snapshot_interval, record_frame},
+        Observation{config.camera_frames > 0, config.camera_interval, record_camera, config.camera_frames}};
     while (sim.counters().collisions < target) {
-        const double next_event = sim.next_event_time();
-        for (int kind = 0; kind < 4; ++kind) {
-            const Observation& o = observations[kind];
-            if (!o.active) continue;
-            std::int64_t& count = observed[kind];
-            for (double t = t0 + count * o.interval; count < o.limit && t <= next_event; t = t0 + ++count * o.interval)
-                o.observe(t);
-        }
+        observe_until(observations, observed, t0, sim.next_event_time());
         sim.step();
         // Before after_steps(), which may save a checkpoint: a resumed run must not lose this record.
         // (One collision may end several blocks when there are fewer collisions than blocks.)

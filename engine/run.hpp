@@ -5,10 +5,12 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "channel.hpp"
 #include "config.hpp"
 #include "correlator.hpp"
 #include "crystallisation_watch.hpp"
@@ -44,6 +46,16 @@ struct CameraFrames {
     std::vector<Vec3> positions, velocities;
 };
 
+// The channel's own record ([scene] geometry = "channel"): its walls, which start sphere each free
+// one was, and the balances every thermo_interval of production (the sums completed to each time).
+struct ChannelRecord {
+    ChannelScene scene;
+    std::vector<std::int32_t> kept;
+    std::vector<double> times, kinetic_energy;
+    std::vector<Vec3> momentum;
+    std::vector<ChannelSums> sums;
+};
+
 struct RunResult {
     RunConfig config;
     Snapshot initial, production_start;  // totals only
@@ -53,6 +65,7 @@ struct RunResult {
     std::vector<ThermoRecord> thermo;
     std::vector<Snapshot> frames;  // snapshots every snapshot_interval during production (the run file adds `final`)
     CameraFrames camera;
+    std::optional<ChannelRecord> channel;  // geometry = "channel" only
     // The crystallisation watch, in time order, one record per instant: the start, the start of
     // production, every snapshot, every block's end, the final state.
     std::vector<SolidFractionRecord> solid_fraction;
@@ -98,6 +111,11 @@ struct Interrupted : std::runtime_error {
 // A stop requested during the start (before any checkpoint exists) throws Interrupted too.
 RunResult execute_run(const RunConfig& config, const ProgressFn& progress = {}, const CheckpointPolicy& checkpoints = {},
                       const StartProgressFn& start_progress = {});
+
+// The channel's run ([scene] geometry = "channel", channel_run.cpp): the start cut into the channel,
+// equilibration, production with the balance records and the camera; no correlator, no snapshots.
+RunResult execute_channel_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
+                              const StartProgressFn& start_progress);
 
 // Averages derived from the production sums, in the paper's units.
 struct ProductionAverages {

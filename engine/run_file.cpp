@@ -44,7 +44,7 @@ void write_particles(hid_t file, const RunResult& run) {
     for (const Snapshot& s : run.frames) written.push_back(&s);
     if (written.empty() || written.back()->time < run.final.time) written.push_back(&run.final);
     const auto frames = static_cast<hsize_t>(written.size());
-    const auto n = static_cast<hsize_t>(run.config.particles);
+    const auto n = static_cast<hsize_t>(run.final.positions.size());  // the channel's free spheres: fewer than N
     const double L = run.config.box_length();
     std::vector<std::int64_t> steps;
     std::vector<double> times, positions, velocities, edges, offsets;
@@ -84,10 +84,11 @@ void write_particles(hid_t file, const RunResult& run) {
 
     const h5::Handle box = h5::create_group(all, "box");
     h5::set_attribute(box, "dimension", std::vector<std::int32_t>{3});
-    h5::set_attribute(box, "boundary", std::vector<std::string>{"periodic", "periodic", "periodic"});
+    h5::set_attribute(box, "boundary", std::vector<std::string>{"periodic", run.channel ? "none" : "periodic", "periodic"});
     // Edges as rows (L,0,0), (tilt,L,0), (0,0,L): generic readers then see the sheared images.
     write_element(box, "edges", edges, {frames, 3, 3}, "d");
 
+    if (run.channel) return;  // walls across y, no sliding images
     const h5::Handle lees_edwards = h5::create_group(all, "lees_edwards");
     write_element(lees_edwards, "offset", offsets, {frames}, "d");
     h5::set_attribute(lees_edwards, "description", "offset of the images at y + L, modulo L, in [0, L); the box tilt is this offset reduced into (-L/2, L/2]");
@@ -231,7 +232,7 @@ void write_camera(hid_t results, const RunResult& run) {
                       "every camera_interval from the start of production; a track table (frame, particle, t, x, y, z, "
                       "vx, vy, vz) for edstat track");
     h5::set_attribute(camera, "noise", run.config.camera_noise);
-    const std::size_t n = static_cast<std::size_t>(run.config.particles), frames = run.camera.times.size();
+    const std::size_t frames = run.camera.times.size(), n = run.camera.positions.size() / frames;
     const hsize_t rows = frames * n;
     std::vector<std::int64_t> frame(rows), particle(rows);
     std::vector<double> t(rows), columns[6];
@@ -254,10 +255,63 @@ void write_camera(hid_t results, const RunResult& run) {
     for (int c = 0; c < 6; ++c) h5::write(camera, names[c], columns[c], {rows}, c < 3 ? "d" : "d/tau");
 }
 
+// The channel's scene and balances ([scene] geometry = "channel").
+void write_channel(hid_t results, const RunResult& run) {
+    const ChannelRecord& record = *run.channel;
+    const ChannelScene& scene = record.scene;
+    const h5::Handle channel = h5::create_group(results, "channel");
+    h5::set_attribute(channel, "description",
+                      "the experiment's channel (engine/channel.hpp): x and z periodic with edge `length`, a plate at "
+                      "y = 0 carrying the fixed beads of the rough wall, a flat smooth wall at y = `width`, gravity "
+                      "along x; free centres stay within [1/2, width - 1/2] in y");
+    h5::write_scalar(channel, "length", scene.length, "d");
+    h5::write_scalar(channel, "width", scene.width, "d");
+    h5::write_scalar(channel, "gravity", scene.gravity, "d/tau^2");
+    h5::write_string(channel, "rough_wall", run.config.rough_wall);
+    h5::write(channel, "beads", flatten(scene.beads), {scene.beads.size(), 3}, "d");
+    h5::write(channel, "kept", record.kept, {record.kept.size()});
+    h5::set_attribute(channel, "kept_description", "each free sphere's index in the start's periodic box");
+    const h5::Handle balance = h5::create_group(channel, "balance");
+    h5::set_attribute(balance, "description",
+                      "every [sample] thermo_interval of production, the sums since its start: E(t) - E(t0) = "
+                      "gravity_work - dissipated and P(t) - P(t0) = N g (t - t0) e_x - bead_impulse - plate_impulse "
+                      "- wall_impulse hold to round-off; bead_impulse_x / (t - t0) is the rough wall's shear force");
+    const auto records = static_cast<hsize_t>(record.times.size());
+    std::vector<double> dissipated, work;
+    std::vector<Vec3> bead, plate, wall;
+    for (const ChannelSums& s : record.sums) {
+        dissipated.push_back(s.dissipated);
+        work.push_back(s.gravity_work);
+        bead.push_back(s.bead_impulse);
+        plate.push_back(s.plate_impulse);
+        wall.push_back(s.wall_impulse);
+    }
+    h5::write(balance, "time", record.times, {records}, "tau");
+    h5::write(balance, "kinetic_energy", record.kinetic_energy, {records}, "m d^2/tau^2");
+    h5::write(balance, "momentum", flatten(record.momentum), {records, 3}, "m d/tau");
+    h5::write(balance, "dissipated", dissipated, {records}, "m d^2/tau^2");
+    h5::write(balance, "gravity_work", work, {records}, "m d^2/tau^2");
+    h5::write(balance, "bead_impulse", flatten(bead), {records, 3}, "m d/tau");
+    h5::write(balance, "plate_impulse", flatten(plate), {records, 3}, "m d/tau");
+    h5::write(balance, "wall_impulse", flatten(wall), {records, 3}, "m d/tau");
+    h5::write_scalar(balance, "production_start", run.production_start.time, "tau");
+    h5::write_scalar(balance, "production_start_kinetic_energy", run.production_start.kinetic_energy, "m d^2/tau^2");
+    const Vec3 p0 = run.production_start.momentum;
+    h5::write(balance, "production_start_momentum", std::vector<double>{p0.x, p0.y, p0.z}, {3}, "m d/tau");
+}
+
+void write_conservation(hid_t observables, const RunResult& run);
+
 void write_observables(hid_t file, const RunResult& run) {
     // Not /observables: H5MD readers (MDAnalysis 2.4) take every group there to be a {step, time, value}
     // series aligned with the particle frames, and refuse the file otherwise.
     const h5::Handle observables = h5::create_group(file, "results");
+    if (run.channel) {
+        write_channel(observables, run);
+        if (!run.camera.times.empty()) write_camera(observables, run);
+        write_conservation(observables, run);
+        return;
+    }
     const h5::Handle production = h5::create_group(observables, "production");
     const ProductionAverages a = production_averages(run);
     const double L = run.config.box_length();
@@ -304,7 +358,10 @@ void write_observables(hid_t file, const RunResult& run) {
     if (!run.thermo.empty()) write_thermo(observables, run);
     write_solid_fraction(observables, run);
     if (!run.camera.times.empty()) write_camera(observables, run);
+    write_conservation(observables, run);
+}
 
+void write_conservation(hid_t observables, const RunResult& run) {
     const h5::Handle conservation = h5::create_group(observables, "conservation");
     h5::set_attribute(conservation, "description", "at the start, the start of production and the end");
     const Snapshot* points[3] = {&run.initial, &run.production_start, &run.final};
@@ -336,8 +393,10 @@ void write_run_file(const std::string& path, const RunResult& run) {
         h5::set_attribute(creator, "name", "edsim");
         h5::set_attribute(creator, "version", engine_version());
         const h5::Handle modules = h5::create_group(h5md, "modules");
-        const h5::Handle lees_edwards = h5::create_group(modules, "lees_edwards");
-        h5::set_attribute(lees_edwards, "version", std::vector<std::int32_t>{0, 1});
+        if (!run.channel) {
+            const h5::Handle lees_edwards = h5::create_group(modules, "lees_edwards");
+            h5::set_attribute(lees_edwards, "version", std::vector<std::int32_t>{0, 1});
+        }
         write_particles(file, run);
         write_parameters(file, run);
         write_observables(file, run);

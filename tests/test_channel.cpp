@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "channel.hpp"
+#include "config_file.hpp"
+#include "run.hpp"
 #include "kernels.hpp"
 #include "wall_kernels.hpp"
 
@@ -188,6 +190,50 @@ TEST(Channel, ASavedStateContinuesBitForBit) {
         const Vec3 a = straight.continuous_position_at(i, straight.time()), b = resumed.continuous_position_at(i, straight.time());
         for (int k = 0; k < 3; ++k) ASSERT_EQ(a[k], b[k]) << "sphere " << i;
     }
+}
+
+}  // namespace
+
+namespace {
+
+// The driven steady state of a small rough channel (N = 500 in the start's box, L = 7.6 d, e = 0.9,
+// g = 1): over blocks of production the rough wall's shear force carries the weight and gravity's
+// power is dissipated. Each is compared per block (10 blocks of 10 tau, the flow settled in the
+// 60 tau before); the tolerance is four standard errors of the block mean, and the error itself
+// must be small (under 5 %), so that the test can tell a missing term.
+TEST(ChannelSteadyState, TheRoughWallCarriesTheWeightAndDissipationBalancesGravitysWork) {
+    const edmd::RunConfig config = edmd::parse_config(
+        "[system]\nparticles = 500\npacking_fraction = 0.59\nstart = \"compressed\"\n"
+        "[dynamics]\nrestitution = 0.9\n[run]\nseed = 19\nequilibration = 2500\nproduction = 4000\n"
+        "[sample]\ncorrelator = \"off\"\nthermo_interval = 0.25\nsnapshot_interval = 1e9\n"
+        "[scene]\ngeometry = \"channel\"\ngravity = 1.0\n",
+        "steady.toml");
+    const edmd::RunResult run = edmd::execute_run(config);
+    ASSERT_TRUE(run.channel.has_value());
+    const edmd::ChannelRecord& record = *run.channel;
+    const double weight = static_cast<double>(record.kept.size()) * config.gravity;
+    const std::size_t records = record.times.size(), blocks = 10;
+    ASSERT_GT(records, 100u);
+    std::vector<double> force, power_ratio;
+    for (std::size_t k = 0; k < blocks; ++k) {
+        const std::size_t i = k * (records - 1) / blocks, j = (k + 1) * (records - 1) / blocks;
+        const edmd::ChannelSums &a = record.sums[i], &b = record.sums[j];
+        force.push_back((b.bead_impulse.x - a.bead_impulse.x) / (record.times[j] - record.times[i]) / weight);
+        power_ratio.push_back((b.dissipated - a.dissipated) / (b.gravity_work - a.gravity_work));
+    }
+    auto mean_error = [](const std::vector<double>& v) {
+        double mean = 0.0, squares = 0.0;
+        for (const double x : v) mean += x / static_cast<double>(v.size());
+        for (const double x : v) squares += (x - mean) * (x - mean);
+        return std::pair{mean, std::sqrt(squares / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()))};
+    };
+    const auto [f, f_err] = mean_error(force);
+    const auto [p, p_err] = mean_error(power_ratio);
+    EXPECT_LT(f_err, 0.05);
+    EXPECT_LT(p_err, 0.05);
+    EXPECT_NEAR(f, 1.0, 4.0 * f_err) << "wall force / weight";
+    EXPECT_NEAR(p, 1.0, 4.0 * p_err) << "dissipation / gravity's work";
+    EXPECT_EQ(run.counters.overlaps, 0);
 }
 
 }  // namespace

@@ -67,6 +67,13 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
         {"[sample]\nmultitau_points = 15\n", "[sample] multitau_points = 15 must be a multiple"},
         {"[system]\nstart = \"compressed\"\npacking_fraction = 0.65\n", "beyond what the compressed start reaches"},
         {"[system]\ngrowth_rate = 0\n", "[system] growth_rate = 0.0 is outside the allowed range (0, 1]"},
+        {"[scene]\ngeometry = \"slab\"\n", "[scene] geometry = \"slab\" is not allowed; allowed \"periodic\", \"channel\""},
+        {"[scene]\ngravity = 2\n", "[scene] gravity is read only with [scene] geometry = \"channel\""},
+        {"[scene]\ngeometry = \"channel\"\ngravity = -1\n", "[scene] gravity = -1.0 is outside the allowed range [0, 1000]"},
+        {"[scene]\ngeometry = \"channel\"\nrough_wall = \"glued\"\n", "[scene] rough_wall = \"glued\" is not allowed"},
+        {"[scene]\ngeometry = \"channel\"\n", "[sample] correlator = \"multitau\" (the channel's psi comes from its camera"},
+        {"[scene]\ngeometry = \"channel\"\n[sample]\ncorrelator = \"off\"\n[dynamics]\nshear_rate = 1\n",
+         "[dynamics] shear_rate = 1.0 (the channel is sheared by gravity"},
     };
     for (const auto& c : cases) {
         const std::string message = error_of(c.text);
@@ -77,20 +84,27 @@ TEST(Config, ErrorsNameTheKeyAndTheRange) {
 }
 
 TEST(Config, EveryKeyIsDocumented) {
-    edmd::RunConfig file_start, filmed;
+    edmd::RunConfig file_start, filmed, channel;
     file_start.start = "file";
     filmed.camera_frames = 1;
+    channel.geometry = "channel";
     for (const auto& k : edmd::config_keys()) {
         EXPECT_FALSE(k.unit.empty()) << k.name;
         EXPECT_FALSE(k.allowed.empty()) << k.name;
         EXPECT_FALSE(k.meaning.empty()) << k.name;
         // The keys of a file start appear in the text of file starts only (test_start_file.cpp),
-        // the camera's in the text of runs with a camera only, so that other configs read and hash
-        // as they did before these keys.
-        const std::string line = k.name + " = " + (k.camera_only && k.name == "camera_frames" ? "1" : k.default_value);
-        const edmd::RunConfig& shown = k.file_start_only ? file_start : k.camera_only ? filmed : edmd::RunConfig{};
+        // the camera's in the text of runs with a camera only, the channel's in the text of channels
+        // only, so that other configs read and hash as they did before these keys.
+        const std::string shown_value = k.camera_only && k.name == "camera_frames" ? "1"
+                                        : k.channel_only && k.name == "geometry"   ? "\"channel\""
+                                                                                   : k.default_value;
+        const std::string line = k.name + " = " + shown_value;
+        const edmd::RunConfig& shown = k.file_start_only ? file_start
+                                       : k.camera_only   ? filmed
+                                       : k.channel_only  ? channel
+                                                         : edmd::RunConfig{};
         EXPECT_NE(edmd::config_text(shown).find(line), std::string::npos) << k.name;
-        if (k.file_start_only || k.camera_only) {
+        if (k.file_start_only || k.camera_only || k.channel_only) {
             EXPECT_EQ(edmd::config_text(edmd::RunConfig{}).find(k.name + " = "), std::string::npos) << k.name;
         }
     }
