@@ -143,12 +143,14 @@ results-of-%:
 
 # Tables are made per state point (a set): a run, or the replicas of a run with `replicas = K`,
 # pooled. Runs whose failure is a result (a sweep with outcomes = true) are recorded, not analysed.
-ANALYSED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_SETS))
+ANALYSED := $(filter-out $(PRESET_OUTCOME_RUNS) $(PRESET_CHANNEL),$(PRESET_SETS))
 members = $(or $(PRESET_MEMBERS_$(1)),$(1))
 set_runs = $(patsubst %,runs/%.h5,$(call members,$(1)))
 RUNS := $(foreach set,$(ANALYSED),$(addprefix $(P)/,$(call set_runs,$(set))))
 SHEARED := $(filter-out $(PRESET_OUTCOME_RUNS),$(PRESET_SHEARED))
-ELASTIC := $(filter-out $(PRESET_SHEARED) $(PRESET_OUTCOME_RUNS),$(PRESET_SETS))
+ELASTIC := $(filter-out $(PRESET_SHEARED) $(PRESET_OUTCOME_RUNS) $(PRESET_CHANNEL),$(PRESET_SETS))
+# The experiment's channels ([scene] geometry = "channel"): no correlator; their cameras go to edstat track.
+CHANNEL_RUNS := $(foreach set,$(PRESET_CHANNEL),$(addprefix $(P)/,$(call set_runs,$(set))))
 OUTCOMES := $(PRESET_OUTCOME_RUNS:%=$(P)/outcomes/%.txt)
 # How a set is pooled (the preset's fluid_only and jackknife keys; q6 takes only the first).
 fluid_flag = $(if $(filter $(1),$(PRESET_FLUID_ONLY)),--fluid-only)
@@ -255,6 +257,26 @@ FIT_TABLES := $(foreach kind,exp power,$(SHEARED:%=$(P)/tables/fit-$(kind)-%.tsv
               $(ELASTIC:%=$(P)/tables/fit-tail-%.tsv)
 STABILITY_TABLES := $(if $(PRESET_OUTCOME_RUNS),$(P)/tables/stability.tsv $(P)/tables/stability-runs.tsv)
 
+# The experiment's analysis ([tracks.<name>] of the preset): edstat track on a channel set's camera
+# writes the folder tables/track-<name>/ whole; the balances of every channel run in balance.tsv.
+track_files = layers profile density $(foreach k,$(PRESET_TRACK_LAYERS_$(1)),psi-layer-$(k) msd-layer-$(k))
+define track_rule
+$(patsubst %,$(P)/tables/track-$(1)/%.tsv,$(call track_files,$(1))) &: $(addprefix $(P)/,$(call set_runs,$(PRESET_TRACK_SET_$(1)))) $(EDSTAT) $(P)/preset.mk
+	@mkdir -p $(P)/tables
+	rm -rf $(P)/tables/track-$(1)
+	$(STAT) track $(call set_runs,$(PRESET_TRACK_SET_$(1))) $(PRESET_TRACK_FLAGS_$(1)) -o tables/track-$(1)
+endef
+$(foreach t,$(PRESET_TRACKS),$(eval $(call track_rule,$(t))))
+TRACK_TABLES := $(foreach t,$(PRESET_TRACKS),$(patsubst %,$(P)/tables/track-$(t)/%.tsv,$(call track_files,$(t))))
+BALANCE_TABLE := $(if $(CHANNEL_RUNS),$(P)/tables/balance.tsv)
+$(P)/tables/balance.tsv: $(CHANNEL_RUNS) $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) balance $(CHANNEL_RUNS:$(P)/%=%) -o tables/balance.tsv
+# The channels' wall-clock speed: shown, never hashed.
+$(P)/tables/channel-timing.tsv: $(CHANNEL_RUNS) $(EDSTAT)
+	@mkdir -p $(@D)
+	$(STAT) balance --wall-clock $(CHANNEL_RUNS:$(P)/%=%) -o tables/channel-timing.tsv
+
 # The tails (a preset whose figures read tails.tsv): psi(3) against its t^-3/2 continuation per
 # set, the verdict per phi and the elastic baseline, from every set's vacf table, the elastic tail
 # fits and the summary (study/tails.py).
@@ -267,8 +289,10 @@ $(P)/tables/tails.tsv $(P)/tables/tails-verdict.tsv $(P)/tables/tails-elastic.ts
 
 # Every table the figures and the report read; the hash manifest lists exactly these. The report
 # also reads the wall-clock timing and the runs' parameters, which are shown but not hashed.
-HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(P)/tables/summary.tsv $(STABILITY_TABLES) $(TAILS_TABLES)
-SHOWN_TABLES := $(P)/tables/timing.tsv $(P)/tables/parameters.tsv $(if $(STABILITY_TABLES),$(P)/tables/stability-parameters.tsv)
+HASHED_TABLES := $(RUN_TABLES) $(FIT_TABLES) $(if $(RUNS),$(P)/tables/summary.tsv) $(STABILITY_TABLES) $(TAILS_TABLES) \
+                 $(TRACK_TABLES) $(BALANCE_TABLE)
+SHOWN_TABLES := $(if $(RUNS),$(P)/tables/timing.tsv $(P)/tables/parameters.tsv) \
+                $(if $(STABILITY_TABLES),$(P)/tables/stability-parameters.tsv) $(if $(CHANNEL_RUNS),$(P)/tables/channel-timing.tsv)
 
 # ---------------------------------------------------------------- figures
 
@@ -277,7 +301,8 @@ SHOWN_TABLES := $(P)/tables/timing.tsv $(P)/tables/parameters.tsv $(if $(STABILI
 # and tables ([figures.<name>] in study/presets/*.toml: preset_tables once, then each kind of
 # tables for every set), so a new figure is a script and a preset entry.
 figure_tables = $(PRESET_FIGURE_PRESET_TABLES_$(1):%=$(P)/tables/%.tsv) \
-                $(foreach kind,$(PRESET_FIGURE_TABLES_$(1)),$(PRESET_FIGURE_$(1):%=$(P)/tables/$(kind)-%.tsv))
+                $(foreach kind,$(PRESET_FIGURE_TABLES_$(1)),$(PRESET_FIGURE_$(1):%=$(P)/tables/$(kind)-%.tsv)) \
+                $(foreach kind,$(PRESET_FIGURE_TRACK_TABLES_$(1)),$(PRESET_FIGURE_TRACKS_$(1):%=$(P)/tables/track-%/$(kind).tsv))
 $(foreach f,$(PRESET_FIGURES),$(eval FIGURE_TABLES_$(f) := $(call figure_tables,$(f))) \
   $(eval FIGURE_SCRIPT_$(f) := $(PRESET_FIGURE_SCRIPT_$(f))))
 # Figures every preset with such runs gets: the stability map (outcome sweeps), cost against error (ladders).
@@ -304,14 +329,16 @@ $(foreach figure,$(PRESET_FIGURES) $(DERIVED_FIGURES),$(eval $(call figure_rule,
 # shown, rewritten only when they change, so a report made without them is remade with them.
 REPORT_DATE ?= 1767225600
 SHOWN_DIRS := $(SHOWN:%=$(OUT)/%)
-FIRST_BUILT := $(firstword $(foreach t,$(PRESET_SHOWS_FIRST_BUILT),$(if $(wildcard $(OUT)/$(t)/results.stamp),$(OUT)/$(t))))
+FIRST_BUILT := $(firstword $(foreach t,$(PRESET_SHOWS_FIRST_BUILT),$(if $(wildcard $(OUT)/$(t)/results.stamp),$(OUT)/$(t)))) \
+               $(foreach t,$(PRESET_SHOWS_IF_BUILT),$(if $(wildcard $(OUT)/$(t)/results.stamp),$(OUT)/$(t)))
 $(P)/shown.list: FORCE
 	@mkdir -p $(@D)
 	@printf '%s\n' $(SHOWN_DIRS) $(FIRST_BUILT) > $@.new
 	@if cmp -s $@.new $@; then rm $@.new; else mv $@.new $@; fi
 $(addsuffix /results.stamp,$(SHOWN_DIRS)):
 	@echo "report: $(@D) holds no finished results of preset $(notdir $(@D)): make results PRESET=$(notdir $(@D)) first (make all does)"; exit 1
-$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/tails_report.py study/hard_spheres.py \
+$(P)/report.pdf: study/report.md study/report.py study/tables.py study/methods_report.py study/tails_report.py \
+    study/experiment_report.py study/hard_spheres.py \
     study/pdf-header.tex $(FIGURES) $(HASHED_TABLES) $(SHOWN_TABLES) $(P)/preset.mk $(P)/sets.tsv \
     $(P)/shown.list $(addsuffix /results.stamp,$(SHOWN_DIRS) $(FIRST_BUILT))
 	$(PYTHON) study/report.py study/report.md $(P) $(PRESET) $(P)/report.filled.md $(addprefix --shown ,$(SHOWN_DIRS) $(FIRST_BUILT))

@@ -35,7 +35,7 @@ MeanError ratio_over_blocks(const std::vector<double>& a, const std::vector<doub
 
 }  // namespace
 
-Table channel_balance_table(const std::vector<std::string>& paths, int blocks, const std::string& command) {
+Table channel_balance_table(const std::vector<std::string>& paths, int blocks, bool wall_clock, const std::string& command) {
     Table table;
     table.notes = {command,
                    "the channel's balances over production, per run: weight = N g of the free spheres; wall_force the "
@@ -50,6 +50,7 @@ Table channel_balance_table(const std::vector<std::string>& paths, int blocks, c
                      {"gravity_power", "m d^2/tau^3"}, {"gravity_power_err", "m d^2/tau^3"},
                      {"dissipation", "m d^2/tau^3"},   {"dissipation_err", "m d^2/tau^3"},
                      {"power_ratio", "1"},  {"power_ratio_err", "1"}};
+    if (wall_clock) table.columns.insert(table.columns.end(), {{"collisions", "1"}, {"wall_s", "s"}, {"collisions_per_second", "1/s"}});
     for (const std::string& path : paths) {
         try {
             const h5::Handle file = h5::open_file(path);
@@ -88,6 +89,11 @@ Table channel_balance_table(const std::vector<std::string>& paths, int blocks, c
             table.row_labels.push_back(name);
             table.rows.push_back({free_spheres, beads, width, g, time.back() - time.front(), flow, free_spheres * g, f.mean,
                                   f.error, fr.mean, fr.error, p.mean, p.error, d.mean, d.error, pr.mean, pr.error});
+            if (wall_clock) {
+                const double collisions = static_cast<double>(h5::read_int64s(file, "/parameters/counters/collisions").at(0));
+                const double seconds = h5::read_doubles(file, "/parameters/counters/wall_time").at(0);
+                table.rows.back().insert(table.rows.back().end(), {collisions, seconds, collisions / seconds});
+            }
         } catch (const h5::Error& e) {
             throw InputError(path + ": " + e.what());
         }

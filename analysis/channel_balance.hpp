@@ -12,7 +12,8 @@
 namespace analysis {
 
 // One row per run file. Throws InputError naming the file when it holds no channel, or fewer
-// balance records than blocks + 1.
-Table channel_balance_table(const std::vector<std::string>& paths, int blocks, const std::string& command);
+// balance records than blocks + 1. With `wall_clock`, each run's wall seconds and collisions per
+// second as well (a table of speed: not reproducible, never hashed).
+Table channel_balance_table(const std::vector<std::string>& paths, int blocks, bool wall_clock, const std::string& command);
 
 }  // namespace analysis

@@ -29,4 +29,11 @@ struct PlaneBond {
 std::vector<PlaneBond> periodic_delaunay(const std::vector<double>& u, const std::vector<double>& v, double length,
                                          double shift, double image_margin = 3.0);
 
+// The same for points periodic in u only (v open, as across a channel's walls), or, with length
+// = 0, not periodic at all (a camera's window): every Delaunay edge once. An open triangulation's
+// edges along the points' hull may join spheres that are no neighbours; the caller counts only
+// the bonds of points away from the open edges.
+std::vector<PlaneBond> strip_delaunay(const std::vector<double>& u, const std::vector<double>& v, double length,
+                                      double image_margin = 3.0);
+
 }  // namespace analysis

@@ -48,6 +48,7 @@ struct Options {
     std::int64_t track_noise_seed = 1;
     std::string jackknife = "blocks";
     int balance_blocks = 10;
+    bool balance_wall_clock = false;
 };
 
 void add_run_commands(CLI::App& app, Options& o) {
@@ -133,7 +134,7 @@ void run_track(const Options& o) {
 }
 
 void run_balance(const Options& o) {
-    analysis::write_table(o.output, analysis::channel_balance_table(o.inputs, o.balance_blocks, o.command));
+    analysis::write_table(o.output, analysis::channel_balance_table(o.inputs, o.balance_blocks, o.balance_wall_clock, o.command));
 }
 
 void add_fit_command(CLI::App& app, Options& o) {
@@ -246,6 +247,8 @@ int main(int argc, char** argv) {
     add_track_command(app, o);
     app.get_subcommand("balance")->add_option("--blocks", o.balance_blocks, "blocks of production for the errors (default 10)")
         ->check(CLI::Range(2, 100000));
+    app.get_subcommand("balance")->add_flag("--wall-clock", o.balance_wall_clock,
+                                            "add each run's collisions, wall seconds and collisions per second (not reproducible)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

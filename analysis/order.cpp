@@ -42,14 +42,23 @@ double steinhardt_q6(const std::vector<Point>& positions, const Box& box, double
     return std::sqrt(4.0 * std::numbers::pi / 13.0 * common::q6m_norm2(total));
 }
 
-PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>& v, double length, double shift) {
-    const std::vector<PlaneBond> bonds = periodic_delaunay(u, v, length, shift);
+PlanarOrder bond_order_of(const std::vector<PlaneBond>& bonds, const std::vector<char>& counted) {
     std::complex<double> sum{0.0, 0.0};
-    for (const PlaneBond& bond : bonds) sum += std::polar(1.0, 6.0 * std::atan2(bond.dv, bond.du));  // same both ways
-    const double b = static_cast<double>(bonds.size());
-    const int points = static_cast<int>(u.size());
-    if (bonds.size() < 2) return {std::nan(""), std::nan(""), static_cast<int>(bonds.size()), points};
-    return {std::abs(sum) / b, (std::norm(sum) - b) / (b * (b - 1.0)), static_cast<int>(bonds.size()), points};
+    int count = 0;
+    for (const PlaneBond& bond : bonds) {
+        if (!counted.empty() && !counted[bond.a] && !counted[bond.b]) continue;
+        sum += std::polar(1.0, 6.0 * std::atan2(bond.dv, bond.du));  // the same both ways
+        ++count;
+    }
+    const double b = count;
+    if (count < 2) return {std::nan(""), std::nan(""), count, 0};
+    return {std::abs(sum) / b, (std::norm(sum) - b) / (b * (b - 1.0)), count, 0};
+}
+
+PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>& v, double length, double shift) {
+    PlanarOrder order = bond_order_of(periodic_delaunay(u, v, length, shift));
+    order.points = static_cast<int>(u.size());
+    return order;
 }
 
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,

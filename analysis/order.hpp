@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "delaunay.hpp"
+
 #include "solid_order.hpp"
 
 namespace analysis {
@@ -40,6 +42,8 @@ struct PlanarOrder {
     int points = 0;  // the slab's spheres (a periodic triangulation has 3 bonds a point)
 };
 PlanarOrder plane_order(const std::vector<double>& u, const std::vector<double>& v, double length, double shift);
+// The same from given bonds, counting those with an end whose `counted` is true (empty: all).
+PlanarOrder bond_order_of(const std::vector<PlaneBond>& bonds, const std::vector<char>& counted = {});
 PlanarOrder planar_q6(const std::vector<Point>& positions, const Box& box, const std::string& plane, double centre,
                       double thickness = 1.0);
 

@@ -1,12 +1,12 @@
 #include "track_analysis.hpp"
 
-#include "camera_noise.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <numeric>
 
+#include "camera_noise.hpp"
 #include "input_error.hpp"
 #include "order.hpp"
 
@@ -383,36 +383,37 @@ LayerResult layer_tables(const std::vector<Tracks>& all, int k, const TrackOptio
     return out;
 }
 
-// The paper's planar q6 of each layer in the vorticity plane: its centres projected on x-z (periodic,
-// of length o.box) and bonded by the Delaunay triangulation (order.hpp), averaged over every
-// q6_every-th frame; with psi6_squared, its estimate free of the 1/sqrt(bonds) noise floor.
-Estimates vorticity_plane_order(const std::vector<TrackTable>& tables, const TrackOptions& o) {
-    BlockSums sums(o.blocks, 3 * static_cast<std::size_t>(o.layers));  // per layer: frames, q6, psi6^2
+// The spheres of a point set away from its open edges: at least `edge` from the bounding
+// rectangle of (u, v) along each direction marked open. Their Delaunay bonds are those of the
+// full plane (in a dense layer a sphere's neighbours lie within about 1.5 d).
+std::vector<char> away_from_edges(const std::vector<double>& u, const std::vector<double>& v, bool open_u, bool open_v,
+                                  double edge = 2.0) {
+    const auto [u_lo, u_hi] = std::minmax_element(u.begin(), u.end());
+    const auto [v_lo, v_hi] = std::minmax_element(v.begin(), v.end());
+    std::vector<char> inside(u.size());
+    for (std::size_t k = 0; k < u.size(); ++k)
+        inside[k] = (!open_u || (u[k] - *u_lo >= edge && *u_hi - u[k] >= edge)) &&
+                    (!open_v || (v[k] - *v_lo >= edge && *v_hi - v[k] >= edge));
+    return inside;
+}
+
+// Calls visit(block, rows begin..end) for every q6_every-th frame of every table.
+template <typename Visit>
+void for_each_order_frame(const std::vector<TrackTable>& tables, const TrackOptions& o, Visit&& visit) {
     for (const TrackTable& t : tables) {
         const std::int64_t first = t.frame.front(), last = t.frame.back();
         for (std::size_t begin = 0; begin < t.size();) {
             std::size_t end = begin;
             while (end < t.size() && t.frame[end] == t.frame[begin]) ++end;
-            if ((t.frame[begin] - first) % o.q6_every == 0) {
-                std::vector<std::vector<double>> u(o.layers), v(o.layers);
-                for (std::size_t r = begin; r < end; ++r) {
-                    const int k = layer_of(o.direction * (t.y[r] - o.wall), o);
-                    if (k < 0) continue;
-                    u[k].push_back(t.x[r] - o.box * std::floor(t.x[r] / o.box));
-                    v[k].push_back(t.z[r] - o.box * std::floor(t.z[r] / o.box));
-                }
-                const int block = static_cast<int>((t.frame[begin] - first) * o.blocks / (last - first + 1));
-                for (int k = 0; k < o.layers; ++k) {
-                    if (u[k].size() < 3) continue;
-                    const PlanarOrder order = plane_order(u[k], v[k], o.box, 0.0);
-                    if (!std::isfinite(order.q6)) continue;
-                    double* s = sums.of(block) + 3 * static_cast<std::size_t>(k);
-                    s[0] += 1.0, s[1] += order.q6, s[2] += order.psi6_squared;
-                }
-            }
+            if ((t.frame[begin] - first) % o.q6_every == 0)
+                visit(t, static_cast<int>((t.frame[begin] - first) * o.blocks / (last - first + 1)), begin, end);
             begin = end;
         }
     }
+}
+
+// Per layer: frames (or slabs) averaged, q6, psi6^2; jackknifed over blocks of frames.
+Estimates order_estimates(const BlockSums& sums, const TrackOptions& o) {
     return jackknife(sums, [&](const std::vector<double>& s) {
         std::vector<double> out;
         for (int k = 0; k < o.layers; ++k) {
@@ -421,6 +422,80 @@ Estimates vorticity_plane_order(const std::vector<TrackTable>& tables, const Tra
         }
         return out;
     });
+}
+
+void add_order(BlockSums& sums, int block, int k, const PlanarOrder& order) {
+    if (!std::isfinite(order.q6)) return;
+    double* s = sums.of(block) + 3 * static_cast<std::size_t>(k);
+    s[0] += 1.0, s[1] += order.q6, s[2] += order.psi6_squared;
+}
+
+// The paper's planar q6 of each layer in the vorticity plane: its centres projected on x-z and
+// bonded by the Delaunay triangulation, periodic of length o.box (a simulation's), or open (a
+// camera's window: only the bonds of spheres 2 d inside the layer's extent count), averaged over
+// every q6_every-th frame; with psi6_squared, its estimate free of the 1/sqrt(bonds) noise floor.
+Estimates vorticity_plane_order(const std::vector<TrackTable>& tables, const TrackOptions& o) {
+    BlockSums sums(o.blocks, 3 * static_cast<std::size_t>(o.layers));  // per layer: frames, q6, psi6^2
+    const bool periodic = o.box > 0.0;
+    for_each_order_frame(tables, o, [&](const TrackTable& t, int block, std::size_t begin, std::size_t end) {
+        std::vector<std::vector<double>> u(o.layers), v(o.layers);
+        for (std::size_t r = begin; r < end; ++r) {
+            const int k = layer_of(o.direction * (t.y[r] - o.wall), o);
+            if (k < 0) continue;
+            u[k].push_back(periodic ? t.x[r] - o.box * std::floor(t.x[r] / o.box) : t.x[r]);
+            v[k].push_back(periodic ? t.z[r] - o.box * std::floor(t.z[r] / o.box) : t.z[r]);
+        }
+        for (int k = 0; k < o.layers; ++k) {
+            if (u[k].size() < 3) continue;
+            try {
+                add_order(sums, block, k,
+                          periodic ? plane_order(u[k], v[k], o.box, 0.0)
+                                   : bond_order_of(strip_delaunay(u[k], v[k], 0.0), away_from_edges(u[k], v[k], true, true)));
+            } catch (const InputError&) {
+                // Points Qhull cannot triangulate (all on one line): the layer has no planar order here.
+            }
+        }
+    });
+    return order_estimates(sums, o);
+}
+
+// The same in the shear plane (x-y): slabs 1 d thick in z, each triangulated across the whole
+// channel (periodic in x with o.box, open in y, where the walls are; open in x too without a box);
+// a layer's q6 in a slab from the bonds of its spheres (without a box, those 2 d inside the slab's
+// extent in x), averaged over slabs and frames.
+Estimates shear_plane_order(const std::vector<TrackTable>& tables, const TrackOptions& o) {
+    BlockSums sums(o.blocks, 3 * static_cast<std::size_t>(o.layers));
+    const bool periodic = o.box > 0.0;
+    for_each_order_frame(tables, o, [&](const TrackTable& t, int block, std::size_t begin, std::size_t end) {
+        auto wrapped = [&](double w) { return periodic ? w - o.box * std::floor(w / o.box) : w; };
+        double z_low = INFINITY;
+        for (std::size_t r = begin; r < end; ++r) z_low = std::min(z_low, wrapped(t.z[r]));
+        std::map<long, std::vector<std::size_t>> slabs;
+        for (std::size_t r = begin; r < end; ++r) slabs[static_cast<long>(std::floor(wrapped(t.z[r]) - z_low))].push_back(r);
+        for (const auto& [slab, rows] : slabs) {
+            if (rows.size() < 3) continue;
+            std::vector<double> u, v;
+            std::vector<int> layer;
+            for (const std::size_t r : rows) {
+                u.push_back(wrapped(t.x[r]));
+                v.push_back(t.y[r]);
+                layer.push_back(layer_of(o.direction * (t.y[r] - o.wall), o));
+            }
+            std::vector<PlaneBond> bonds;
+            try {
+                bonds = strip_delaunay(u, v, periodic ? o.box : 0.0);
+            } catch (const InputError&) {
+                continue;  // points on one line: no bonds to order
+            }
+            const std::vector<char> inside = away_from_edges(u, v, !periodic, false);
+            for (int k = 0; k < o.layers; ++k) {
+                std::vector<char> counted(u.size());
+                for (std::size_t m = 0; m < u.size(); ++m) counted[m] = layer[m] == k && inside[m];
+                add_order(sums, block, k, bond_order_of(bonds, counted));
+            }
+        }
+    });
+    return order_estimates(sums, o);
 }
 
 TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTable>& tables, const TrackOptions& o,
@@ -490,16 +565,18 @@ TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTab
         for (const auto& [name, unit] : {std::pair{"true_decay_strain", "1"}, {"true_decay_strain_err", "1"}, {"true_decay_time", "time"},
                                           {"true_decay_time_err", "time"}, {"true_psi_min", "1"}, {"true_psi_min_err", "1"}})
             layers.columns.push_back({name, unit});
-    const bool order = o.box > 0.0;
-    Estimates q6;
-    if (order) {
-        q6 = vorticity_plane_order(tables, o);
-        for (const char* name : {"q6_xz", "q6_xz_err", "psi6_squared_xz", "psi6_squared_xz_err"}) layers.columns.push_back({name, "1"});
-        layers.notes.push_back("q6_xz: the planar bond order of the layer's centres in the vorticity plane (x-z, periodic of "
-                               "length " + format_number(o.box) + " d; Delaunay bonds), q6 = |sum exp(6 i theta)| / B, averaged "
-                               "over every " + std::to_string(o.q6_every) + "th frame; psi6_squared_xz its estimate without the "
-                               "1/sqrt(B) floor of random bonds");
-    }
+    const Estimates q6_xz = vorticity_plane_order(tables, o), q6_xy = shear_plane_order(tables, o);
+    for (const char* name : {"q6_xz", "q6_xz_err", "psi6_squared_xz", "psi6_squared_xz_err", "q6_xy", "q6_xy_err",
+                             "psi6_squared_xy", "psi6_squared_xy_err"})
+        layers.columns.push_back({name, "1"});
+    const std::string bonds = o.box > 0.0 ? "periodic of length " + format_number(o.box) + " d"
+                                          : "open: only the bonds of centres 2 d inside the layer's extent";
+    layers.notes.push_back("q6_xz: the planar bond order of the layer's centres in the vorticity plane (x-z, " + bonds +
+                           "; Delaunay bonds), q6 = |sum exp(6 i theta)| / B, averaged over every " +
+                           std::to_string(o.q6_every) + "th frame; q6_xy the same in the shear plane (x-y) over slabs 1 d "
+                           "thick in z triangulated across the channel (" +
+                           (o.box > 0.0 ? std::string("periodic in x") : std::string("open, bonds of centres 2 d inside in x")) +
+                           "; open in y); psi6_squared its estimate without the 1/sqrt(B) floor of random bonds");
     for (int k = 0; k < o.layers; ++k) {
         LayerResult layer = layer_tables(all, k, o, profile.mean_flow[k], profile.strain_rate[k], command);
         std::vector<double> row = {static_cast<double>(k), k * o.layer_width, (k + 1) * o.layer_width, peaks[k],
@@ -509,10 +586,10 @@ TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTab
             row.push_back(layer.bias[m]);
             row.push_back(layer.bias_error[m]);
         }
-        if (order)
+        for (const Estimates* q6 : {&q6_xz, &q6_xy})
             for (int m = 0; m < 2; ++m) {
-                row.push_back(q6.value[2 * k + m]);
-                row.push_back(q6.error[2 * k + m]);
+                row.push_back(q6->value[2 * k + m]);
+                row.push_back(q6->error[2 * k + m]);
             }
         layers.rows.push_back(row);
         out.psi.push_back(std::move(layer.psi));

@@ -24,7 +24,7 @@ endforeach()
 
 add_library(engine STATIC ${CORRELATOR_KERNELS} correlator_dispatch.cpp
   calendar.cpp channel.cpp channel_start.cpp checkpoint.cpp compressed_start.cpp config.cpp config_file.cpp correlator.cpp crystallisation_watch.cpp initial_state.cpp
-  progress.cpp run.cpp channel_run.cpp run_file.cpp simulation.cpp simulation_setup.cpp simulation_observables.cpp simulation_checkpoint.cpp
+  progress.cpp run.cpp run_channel.cpp run_file.cpp simulation.cpp simulation_setup.cpp simulation_observables.cpp simulation_checkpoint.cpp
   neighbour_lists.cpp sheared_boundary.cpp start_file.cpp start_file_h5md.cpp start_file_xyz.cpp ${VERSION_SOURCE})
 add_dependencies(engine engine_version_source)
 target_include_directories(engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "checkpoint.hpp"
-#include "run_schedule.hpp"
+#include "run_internal.hpp"
 #include "camera_noise.hpp"
 #include "initial_state.hpp"
 #include "version.hpp"
@@ -175,7 +175,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
         production_started = seconds();
     }
 
-    // Observations at t0 + k·interval of each kind (run_schedule.hpp).
+    // Observations at t0 + k·interval of each kind (run_internal.hpp).
     const double t0 = run.production_start.time;
     const std::int64_t first = run.production_start.collisions, target = first + run.production_collisions;
     // The production block of a state `done` collisions into production (blocks − 1 is the last;

@@ -112,7 +112,7 @@ struct Interrupted : std::runtime_error {
 RunResult execute_run(const RunConfig& config, const ProgressFn& progress = {}, const CheckpointPolicy& checkpoints = {},
                       const StartProgressFn& start_progress = {});
 
-// The channel's run ([scene] geometry = "channel", channel_run.cpp): the start cut into the channel,
+// The channel's run ([scene] geometry = "channel", run_channel.cpp): the start cut into the channel,
 // equilibration, production with the balance records and the camera; no correlator, no snapshots.
 RunResult execute_channel_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
                               const StartProgressFn& start_progress);

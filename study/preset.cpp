@@ -5,8 +5,9 @@
 // settings in which a run differs, `[figures.<name>]` each figure's script, sets and tables,
 // `[fits]` the windows of the fits of psi's tail (a run with `replicas = K` stands for K seeds
 // pooled under its name, see SetOptions), `[sweeps]` grids of runs, `report = false` for a preset
-// whose results another preset's report shows, `shows` and `shows_first_built` the presets whose
-// results this one's report shows, and `base` optionally names a preset (relative to this one) that
+// whose results another preset's report shows, `shows`, `shows_first_built` and `shows_if_built`
+// the presets whose results this one's report shows, `[tracks.<name>]` the experiment's analysis
+// (edstat track) of a channel set's camera, and `base` optionally names a preset (relative to this one) that
 // this one is laid over, key by key. A run's config is the defaults with the run's settings laid
 // over them. Everything is checked before anything is written; every string that reaches the
 // make fragment is held to a safe alphabet (make_fragment.hpp).
@@ -269,15 +270,15 @@ toml::table parse(const fs::path& path) {
 
 // The top-level keys of a preset file, each of the TOML type it must have.
 void check_preset_keys(const toml::table& doc, const std::string& file) {
-    check_keys(doc, {"base", "description", "report", "shows", "shows_first_built", "defaults", "runs", "sweeps", "figures",
-                     "fits"},
+    check_keys(doc, {"base", "description", "report", "shows", "shows_first_built", "shows_if_built", "defaults", "runs",
+                     "sweeps", "figures", "fits", "tracks"},
                file);
     if (doc.contains("base") && !doc["base"].is_string()) throw PresetError(file + ": base must be a file name");
     if (doc.contains("description") && !doc["description"].is_string())
         throw PresetError(file + ": description must be a string");
     if (doc.contains("report") && !doc["report"].is_boolean())
         throw PresetError(file + ": report must be true or false (whether the preset makes its own report)");
-    for (const char* section : {"defaults", "runs", "sweeps", "figures", "fits"})
+    for (const char* section : {"defaults", "runs", "sweeps", "figures", "fits", "tracks"})
         if (doc.contains(section) && !doc[section].is_table())
             throw PresetError(file + ": " + section + " must be a table ([" + section + "])");
 }
@@ -381,6 +382,69 @@ std::vector<std::string> name_list(const toml::node* node, const std::string& pr
     return names;
 }
 
+// The experiment's analyses ([tracks.<name>]): edstat track on the camera of one channel set, with
+// its options; each writes the folder tables/track-<name>/ (layers, profile, density, and
+// psi-layer-K, msd-layer-K for each of its layers). Returns each track's layer count.
+std::map<std::string, int> add_tracks(MakeFragment& mk, const toml::table* tracks, const std::vector<std::string>& channel_sets,
+                                      const std::string& preset) {
+    // Option keys and their edstat track flags; `set` names the channel set.
+    const std::vector<std::pair<std::string, std::string>> options = {
+        {"wall", "--wall"},       {"direction", "--direction"}, {"layers", "--layers"},
+        {"layer_width", "--layer-width"}, {"travel", "--travel"}, {"max_lag", "--max-lag"},
+        {"blocks", "--blocks"},   {"q6_every", "--q6-every"},   {"velocity_frames", "--velocity-frames"},
+        {"noise", "--noise"},     {"noise_seed", "--noise-seed"}};
+    std::map<std::string, int> layers_of;
+    std::vector<std::string> names;
+    if (!tracks) {
+        mk.assign("PRESET_TRACKS", names);
+        return layers_of;
+    }
+    for (const auto& [key, value] : *tracks) {
+        const std::string name(key.str());
+        require_safe_name(preset, "tracks", "track name", name);
+        const std::string where = preset + ": tracks." + name;
+        const toml::table* entry = value.as_table();
+        if (!entry) throw PresetError(where + " must be a table: set and the options of edstat track");
+        const auto set = (*entry)["set"].value<std::string>();
+        if (!set || std::find(channel_sets.begin(), channel_sets.end(), *set) == channel_sets.end())
+            throw PresetError(where + ".set must name a set of [scene] geometry = \"channel\" runs (" +
+                              (channel_sets.empty() ? std::string("the preset has none") : "one of: " + [&] {
+                                  std::string all;
+                                  for (const auto& c : channel_sets) all += (all.empty() ? "" : ", ") + c;
+                                  return all;
+                              }()) + ")");
+        std::vector<std::string> flags;
+        int layers = 5;  // edstat track's default
+        for (const auto& [field, option] : *entry) {
+            const std::string f(field.str());
+            if (f == "set") continue;
+            const auto known = std::find_if(options.begin(), options.end(), [&](const auto& o) { return o.first == f; });
+            if (known == options.end()) {
+                std::string allowed = "set";
+                for (const auto& o : options) allowed += ", " + o.first;
+                throw PresetError(where + "." + printable(f) + " is not a track setting (allowed: " + allowed + ")");
+            }
+            if (!option.is_number()) throw PresetError(where + "." + f + " must be a number");
+            flags.push_back(known->second);
+            flags.push_back(scalar_text(option, where + "." + f));
+            if (f == "layers") {
+                const auto count = option.value<std::int64_t>();
+                if (!count || *count < 1 || *count > 1000) throw PresetError(where + ".layers must be a whole number in 1 .. 1000");
+                layers = static_cast<int>(*count);
+            }
+        }
+        std::vector<std::string> layer_numbers;
+        for (int k = 0; k < layers; ++k) layer_numbers.push_back(std::to_string(k));
+        mk.assign("PRESET_TRACK_SET_" + name, *set);
+        mk.assign("PRESET_TRACK_FLAGS_" + name, flags);
+        mk.assign("PRESET_TRACK_LAYERS_" + name, layer_numbers);
+        layers_of[name] = layers;
+        names.push_back(name);
+    }
+    mk.assign("PRESET_TRACKS", names);
+    return layers_of;
+}
+
 // The tables the Makefile makes for every set (tables/<kind>-<set>.tsv; fit-exp and fit-power for
 // sheared sets, fit-tail for the others).
 const std::vector<std::string> per_set_tables = {"vacf", "msd", "q6", "fit-exp", "fit-power", "fit-tail"};
@@ -391,7 +455,8 @@ const std::vector<std::string> per_set_tables = {"vacf", "msd", "q6", "fit-exp",
 // (tables/<t>.tsv), then each kind of `tables` for every set (tables/<kind>-<set>.tsv, all sets of
 // one kind before the next kind). So a new figure is a script and a preset entry.
 std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figures,
-                                     const std::vector<std::string>& run_names, const std::string& preset) {
+                                     const std::vector<std::string>& run_names, const std::map<std::string, int>& tracks,
+                                     const std::string& preset) {
     std::vector<std::string> figure_names;
     if (!figures) return figure_names;
     for (const auto& [key, value] : *figures) {
@@ -402,9 +467,10 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
         if (!entry)
             throw PresetError(preset + ": " + where + " must be a table: script, sets, tables, preset_tables");
         for (const auto& [field, _] : *entry)
-            if (field != "script" && field != "sets" && field != "tables" && field != "preset_tables")
+            if (field != "script" && field != "sets" && field != "tables" && field != "preset_tables" &&
+                field != "tracks" && field != "track_tables")
                 throw PresetError(preset + ": " + where + "." + printable(std::string(field.str())) +
-                                  " is not a figure setting (allowed: script, sets, tables, preset_tables)");
+                                  " is not a figure setting (allowed: script, sets, tables, preset_tables, tracks, track_tables)");
         const std::vector<std::string> sets = name_list(entry->get("sets"), preset, where + ".sets", "set name");
         for (const std::string& set : sets)
             if (std::find(run_names.begin(), run_names.end(), set) == run_names.end())
@@ -416,7 +482,27 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
                 throw PresetError(preset + ": " + where + ".tables names '" + kind +
                                   "', which is no table of a set (vacf, msd, q6, fit-exp, fit-power, fit-tail)");
         const std::vector<std::string> whole = name_list(entry->get("preset_tables"), preset, where + ".preset_tables", "table name");
-        if (kinds.empty() && whole.empty())
+        // The experiment's tables: each of track_tables for every one of tracks (tables/track-<t>/<kind>.tsv).
+        const std::vector<std::string> figure_tracks = name_list(entry->get("tracks"), preset, where + ".tracks", "track name");
+        const std::vector<std::string> track_kinds =
+            name_list(entry->get("track_tables"), preset, where + ".track_tables", "track table");
+        for (const std::string& t : figure_tracks) {
+            const auto found = tracks.find(t);
+            if (found == tracks.end())
+                throw PresetError(preset + ": " + where + ".tracks names a track that [tracks] does not define ('" + t + "')");
+            for (const std::string& kind : track_kinds) {
+                bool known = kind == "layers" || kind == "profile" || kind == "density";
+                for (int k = 0; k < found->second; ++k)
+                    known = known || kind == "psi-layer-" + std::to_string(k) || kind == "msd-layer-" + std::to_string(k);
+                if (!known)
+                    throw PresetError(preset + ": " + where + ".track_tables names '" + kind + "', which track " + t +
+                                      " does not write (layers, profile, density, psi-layer-K, msd-layer-K for K < " +
+                                      std::to_string(found->second) + ")");
+            }
+        }
+        if (figure_tracks.empty() != track_kinds.empty())
+            throw PresetError(preset + ": " + where + " needs both tracks and track_tables, or neither");
+        if (kinds.empty() && whole.empty() && track_kinds.empty())
             throw PresetError(preset + ": " + where + " names no table (tables = [\"vacf\", ...] per set, or preset_tables)");
         if (!kinds.empty() && sets.empty())
             throw PresetError(preset + ": " + where + ".tables are per set, and " + where + ".sets is empty");
@@ -431,6 +517,8 @@ std::vector<std::string> add_figures(MakeFragment& mk, const toml::table* figure
         mk.assign("PRESET_FIGURE_SCRIPT_" + figure, script);
         mk.assign("PRESET_FIGURE_TABLES_" + figure, kinds);
         mk.assign("PRESET_FIGURE_PRESET_TABLES_" + figure, whole);
+        mk.assign("PRESET_FIGURE_TRACKS_" + figure, figure_tracks);
+        mk.assign("PRESET_FIGURE_TRACK_TABLES_" + figure, track_kinds);
         figure_names.push_back(figure);
     }
     return figure_names;
@@ -495,7 +583,7 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     const SweepLists sweeps = list_sweeps(doc["sweeps"].as_table(), listed, preset);
 
     std::vector<OutputFile> files;
-    std::vector<std::string> run_names, set_names, sheared;
+    std::vector<std::string> run_names, set_names, sheared, channel;
     std::map<std::string, std::vector<std::string>> members;  // set -> its replicas
     std::string set_list;
     for (const ListedRun& run : listed) {
@@ -514,6 +602,7 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
                               "; their tables would be one file");
         set_names.push_back(run.set);
         if (config["dynamics"]["shear_rate"].value_or(0.0) > 0.0) sheared.push_back(run.set);
+        if (config["scene"]["geometry"].value_or(std::string("periodic")) == "channel") channel.push_back(run.set);
     }
 
     MakeFragment mk;
@@ -525,6 +614,7 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     mk.assign("PRESET_FLUID_ONLY", lists.fluid_only);
     mk.assign("PRESET_JACKKNIFE_RUNS", lists.jackknife_runs);
     mk.assign("PRESET_SHEARED", sheared);
+    mk.assign("PRESET_CHANNEL", channel);
     mk.assign("PRESET_OUTCOME_RUNS", sweeps.outcome_runs);
     mk.assign("PRESET_LADDER_RUNS", sweeps.ladder_runs);
     mk.assign("PRESET_REPORT", doc["report"].value_or(true) ? "yes" : "");
@@ -534,8 +624,12 @@ std::vector<OutputFile> expand_preset(const fs::path& preset_path) {
     mk.assign("PRESET_SHOWS_FIRST_BUILT",
               name_list(doc.get("shows_first_built"), preset, "shows_first_built", "preset name"));
     for (const auto& [sweep, sweep_members] : sweeps.members) mk.assign("PRESET_SWEEP_" + sweep, sweep_members);
-    mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), set_names, preset));
-    add_fits(mk, doc["fits"].as_table(), set_names, preset);
+    // Presets shown each when built (the experiment's, whose runs take longer than make all's budget).
+    mk.assign("PRESET_SHOWS_IF_BUILT", name_list(doc.get("shows_if_built"), preset, "shows_if_built", "preset name"));
+    const std::map<std::string, int> tracks = add_tracks(mk, doc["tracks"].as_table(), channel, preset);
+    mk.assign("PRESET_FIGURES", add_figures(mk, doc["figures"].as_table(), set_names, tracks, preset));
+    // A preset of channels alone fits no psi tail: [fits] may be left out.
+    if (doc["fits"].is_table() || channel.size() < set_names.size()) add_fits(mk, doc["fits"].as_table(), set_names, preset);
 
     files.push_back({"sets.tsv", "# the runs of preset " + name +
                                      " and the state point (set of replicas) each is pooled into, written by edpreset: run, set\n" +

@@ -17,6 +17,7 @@ import subprocess
 from pathlib import Path
 
 from hard_spheres import sound_crossing_time
+from experiment_report import Experiment
 from methods_report import Methods
 from tails_report import Tails
 from tables import (Table, ladder_groups, make_list, markdown_table, number, phi_text, pooled_record, run_parameters,
@@ -24,8 +25,9 @@ from tables import (Table, ladder_groups, make_list, markdown_table, number, phi
 
 
 class Study:
-    def __init__(self, directory, preset, methods=None, tails=None):
+    def __init__(self, directory, preset, methods=None, tails=None, experiment=None):
         self.dir = Path(directory)
+        self.experiment = Experiment(experiment) if Experiment.built(experiment) else None
         self.preset = preset
         self.methods = Path(methods) if methods else None
         self.tails = Tails(tails) if Tails.built(tails) else None
@@ -403,7 +405,8 @@ class Study:
         return markdown_table(['claim of the paper', 'this study, by $\\phi$', 'verdict', 'rule'], rows)
 
     # The paper's experimental findings (a gravity-driven flow of glass beads past a rough wall,
-    # index-matched): no run here models that scene, so each is listed, untested.
+    # index-matched): judged from the experiment preset's channels when it is built
+    # (experiment_report.py), else listed, untested.
     EXPERIMENT_CLAIMS = (
         'experiment: $\\psi_{ii}$ decays within about $1/\\dot\\gamma$, $\\psi_{yy}$ faster in the layers by the rough wall',
         'experiment: sheared $\\psi$ decays faster than the unsheared flow\'s, which turns negative',
@@ -414,6 +417,8 @@ class Study:
     )
 
     def experiment_claims(self):
+        if self.experiment:
+            return self.experiment.claims(self.EXPERIMENT_CLAIMS)
         return [[text, 'no run of this study', 'untestable here: no scene of the experiment (a gravity-driven '
                  'flow past a rough wall) exists yet', 'the paper\'s Figs. 1, 2 and its text'] for text in self.EXPERIMENT_CLAIMS]
 
@@ -457,6 +462,9 @@ def fill(template, study):
                  'paper preset; `make all PRESET=methods` alone).*')
     for name in ('starts', 'stability', 'cost_error', 'model'):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
+    tables['section:experiment'] = study.experiment.section if study.experiment else (
+        lambda: '*Not built: this report was made without the `experiment` preset (`make all PRESET=experiment`, '
+                'about 12 minutes on two cores; then `make all` again shows it here).*')
     tables['section:tails'] = study.tails.section if study.tails else (
         lambda: '*Not built: this report was made without the `tails` preset (`make all PRESET=tails`, about an hour '
                 'on two cores; then `make all` again shows it here).*')
@@ -485,14 +493,17 @@ def main():
         arguments.add_argument(name)
     arguments.add_argument('--shown', action='append', default=[],
                            help='the directory of a preset whose results the report shows: a methods preset '
-                                '(its sections) or a tails preset (the large-N section); repeatable')
+                                '(its sections), a tails preset (the large-N section) or an experiment preset (its '
+                                'section and claims); repeatable')
     a = arguments.parse_args()
     methods = next((d for d in a.shown if Methods.built(d)), None)
     tails = next((d for d in a.shown if Tails.built(d)), None)
+    # The experiment's channels: a shown experiment preset, or this preset's own (CI's miniature).
+    experiment = next((d for d in a.shown if Experiment.built(d)), a.preset_dir if Experiment.built(a.preset_dir) else None)
     for d in a.shown:
-        if d not in (methods, tails):
-            raise SystemExit(f'report.py: --shown {d}: neither a methods nor a tails preset\'s results')
-    text = fill(Path(a.template).read_text(), Study(a.preset_dir, a.preset_name, methods, tails))
+        if d not in (methods, tails, experiment):
+            raise SystemExit(f'report.py: --shown {d}: neither a methods, a tails nor an experiment preset\'s results')
+    text = fill(Path(a.template).read_text(), Study(a.preset_dir, a.preset_name, methods, tails, experiment))
     partial = Path(a.output + '.partial')
     partial.write_text(text)
     partial.replace(a.output)

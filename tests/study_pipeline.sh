@@ -72,9 +72,9 @@ incremental)
 parallel)
   study "$work/serial" -j1 study > "$work/serial.log" 2>&1 || { cat "$work/serial.log"; fail "make -j1"; }
   study "$work/parallel" -j2 study > "$work/parallel.log" 2>&1 || { cat "$work/parallel.log"; fail "make -j2"; }
-  for table in "$work"/serial/ci/tables/*.tsv; do
-    name=$(basename "$table")
-    [ "$name" = timing.tsv ] && continue   # wall-clock speed: never reproducible
+  for table in "$work"/serial/ci/tables/*.tsv "$work"/serial/ci/tables/track-*/*.tsv; do
+    name=${table#"$work"/serial/ci/tables/}
+    case "$name" in timing.tsv | channel-timing.tsv) continue ;; esac   # wall-clock speed: never reproducible
     cmp "$table" "$work/parallel/ci/tables/$name" || fail "table $name differs between -j1 and -j2"
   done
   study "$work/parallel" verify > "$work/verify.log" 2>&1 || { cat "$work/verify.log"; fail "the ci tables do not match figures/data-ci.sha256"; }

@@ -1,5 +1,5 @@
 // What a run does between its collisions, the same for the periodic box (run.cpp) and the channel
-// (channel_run.cpp): observations at fixed times from the start of production, and progress
+// (run_channel.cpp): observations at fixed times from the start of production, and progress
 // reports, checkpoints and stop requests at fixed collision counts.
 #pragma once
 

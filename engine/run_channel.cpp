@@ -7,7 +7,7 @@
 #include "checkpoint.hpp"
 #include "initial_state.hpp"
 #include "run.hpp"
-#include "run_schedule.hpp"
+#include "run_internal.hpp"
 #include "sha256.hpp"
 #include "version.hpp"
 
