@@ -79,6 +79,7 @@ Channel::Channel(ChannelScene scene, const CollisionRule& rule, std::vector<Vec3
         particles_[i].cell = cell_of(r);
         place_in_cell(static_cast<int>(i));
     }
+    check_start();
     calendar_.reset(size(), 1.0, now_);
     double horizon_sum = 0.0;
     int finite = 0;
@@ -90,6 +91,39 @@ Channel::Channel(ChannelScene scene, const CollisionRule& rule, std::vector<Vec3
     // Buckets of about events_per_bucket events: the mean time to a sphere's event over N.
     if (finite > 0 && horizon_sum > 0.0) calendar_.retune(events_per_bucket * horizon_sum / finite / size(), now_);
     next_retune_ = 16 * static_cast<std::int64_t>(size());
+}
+
+// A start in which two spheres, or a sphere and a bead, overlap by more than the round-off of a
+// packing would let them pass through each other: refused, naming them.
+void Channel::check_start() const {
+    const double L = scene_.length;
+    auto apart = [&](Vec3 a, Vec3 b) {
+        Vec3 d = a - b;
+        d.x -= L * std::round(d.x / L);
+        d.z -= L * std::round(d.z / L);
+        return norm(d);
+    };
+    for (int i = 0; i < size(); ++i) {
+        const Particle& p = particles_[i];
+        const int cx = p.cell % cells_x_, cy = (p.cell / cells_x_) % cells_y_, cz = p.cell / (cells_x_ * cells_y_);
+        for (int oz = -1; oz <= 1; ++oz)
+            for (int oy = -1; oy <= 1; ++oy)
+                for (int ox = -1; ox <= 1; ++ox) {
+                    if (cy + oy < 0 || cy + oy >= cells_y_) continue;
+                    int image = 0;
+                    const std::size_t cell = static_cast<std::size_t>(
+                        (wrap(cz + oz, cells_x_, image) * cells_y_ + cy + oy) * cells_x_ + wrap(cx + ox, cells_x_, image));
+                    for (const std::int32_t j : cell_spheres_[cell])
+                        if (j > i && apart(p.position, particles_[j].position) < 1.0 - 1e-9)
+                            throw SimulationError("the channel's start overlaps: spheres " + std::to_string(i) + " and " +
+                                                  std::to_string(j) + " are " + describe_time(apart(p.position, particles_[j].position)) + " d apart");
+                    for (const std::int32_t b : cell_beads_[cell])
+                        if (apart(p.position, scene_.beads[static_cast<std::size_t>(b)]) < 1.0 - 1e-9)
+                            throw SimulationError("the channel's start overlaps: sphere " + std::to_string(i) + " and bead " +
+                                                  std::to_string(b) + " are " +
+                                                  describe_time(apart(p.position, scene_.beads[static_cast<std::size_t>(b)])) + " d apart");
+                }
+    }
 }
 
 int Channel::cell_of(Vec3 r) const {

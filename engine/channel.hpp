@@ -118,6 +118,7 @@ private:
     void predict(int i);
     double crossing_time(const Particle& p, int& face) const;  // relative to now
     int cell_of(Vec3 r) const;
+    void check_start() const;
     void cross(int i, int face);
     void collide_pair(int i, int j);
     void collide_bead(int i, int b);

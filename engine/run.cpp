@@ -73,22 +73,11 @@ void transfer_frames(StateReader& in, std::vector<Snapshot>& frames) {
 RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
                       const StartProgressFn& start_progress) {
     if (config.geometry == "channel") return execute_channel_run(config, progress, checkpoints, start_progress);
-    const auto started = std::chrono::steady_clock::now();
     double seconds_before = 0.0;  // wall time of the runs this one resumes
-    const auto seconds = [&] {
-        return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    };
-    RunResult run;
-    run.config = config;
-    run.equilibration_collisions = config.equilibration_collisions();
-    run.production_collisions = config.production_collisions();
+    const WallClock seconds(seconds_before);
+    RunResult run = run_header(config);
     const std::int64_t total = run.equilibration_collisions + run.production_collisions;
-
-    InitialState start = make_initial_state(config, [&](double packing_fraction) {
-        if (checkpoints.stop_requested && *checkpoints.stop_requested)
-            throw Interrupted("stopped on request while making the compressed start");
-        if (start_progress) start_progress(packing_fraction, seconds());
-    });
+    InitialState start = start_of_run(config, checkpoints, start_progress, seconds);
     run.start_wall_seconds = seconds() - seconds_before;
     Simulation sim(make_dynamics(config), std::move(start.positions), std::move(start.velocities));
     const int n = sim.size();

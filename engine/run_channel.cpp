@@ -38,22 +38,11 @@ Snapshot channel_snapshot(const Channel& sim, double t, bool particles) {
 
 RunResult execute_channel_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
                               const StartProgressFn& start_progress) {
-    const auto started = std::chrono::steady_clock::now();
     double seconds_before = 0.0;  // wall time of the runs this one resumes
-    const auto seconds = [&] {
-        return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    };
-    RunResult run;
-    run.config = config;
-    run.equilibration_collisions = config.equilibration_collisions();
-    run.production_collisions = config.production_collisions();
+    const WallClock seconds(seconds_before);
+    RunResult run = run_header(config);
     const std::int64_t total = run.equilibration_collisions + run.production_collisions;
-
-    InitialState start = make_initial_state(config, [&](double packing_fraction) {
-        if (checkpoints.stop_requested && *checkpoints.stop_requested)
-            throw Interrupted("stopped on request while making the compressed start");
-        if (start_progress) start_progress(packing_fraction, seconds());
-    });
+    InitialState start = start_of_run(config, checkpoints, start_progress, seconds);
     run.start_wall_seconds = seconds();
     ChannelStart cut = cut_channel(start.positions, start.velocities, config.box_length(), config.rough_wall == "beads",
                                    config.gravity, static_cast<unsigned long>(config.seed) + 1);
@@ -89,7 +78,8 @@ RunResult execute_channel_run(const RunConfig& config, const ProgressFn& progres
         write_checkpoint(checkpoints.path, config_sha256, engine_version(), out.bytes());
     };
     if (checkpoints.resume) {
-        StateReader in(read_checkpoint(checkpoints.path, config_sha256, engine_version()));
+        const std::string payload = read_checkpoint(checkpoints.path, config_sha256, engine_version());
+        StateReader in(payload);  // a view: the payload must outlive it
         try {
             in.get(seconds_before);
             transfer_run(in);

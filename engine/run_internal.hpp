@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <limits>
 
+#include "initial_state.hpp"
 #include "run.hpp"
 
 namespace edmd {
@@ -79,6 +81,40 @@ private:
     bool checkpointing_ = false;
     std::int64_t next_checkpoint_ = 0, next_report_ = 0;
 };
+
+// Wall seconds since construction, plus those of the runs this one resumes (`before`, read from a
+// checkpoint after construction).
+class WallClock {
+public:
+    explicit WallClock(const double& before) : before_(before), started_(std::chrono::steady_clock::now()) {}
+    double operator()() const {
+        return before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    }
+
+private:
+    const double& before_;
+    std::chrono::steady_clock::time_point started_;
+};
+
+// A run's result before it has run: its config and the lengths of its phases.
+inline RunResult run_header(const RunConfig& config) {
+    RunResult run;
+    run.config = config;
+    run.equilibration_collisions = config.equilibration_collisions();
+    run.production_collisions = config.production_collisions();
+    return run;
+}
+
+// The config's start (initial_state.hpp), reporting the compressed start's growth and stopping on
+// request while it grows.
+inline InitialState start_of_run(const RunConfig& config, const CheckpointPolicy& checkpoints,
+                                 const StartProgressFn& start_progress, const WallClock& seconds) {
+    return make_initial_state(config, [&](double packing_fraction) {
+        if (checkpoints.stop_requested && *checkpoints.stop_requested)
+            throw Interrupted("stopped on request while making the compressed start");
+        if (start_progress) start_progress(packing_fraction, seconds());
+    });
+}
 
 // A snapshot's fields in a checkpoint (save and restore alike).
 template <typename Archive, typename Snap>

@@ -16,6 +16,23 @@ PAPER_PEAKS = (1.57, 2.54, 3.49, 4.48)
 NEGATIVE_SIGMAS = 3.0
 
 
+def density_peaks(density, beyond, count=4, window=0.3, smoothing=5):
+    """The first `count` peaks of the density profile beyond s = `beyond`: the s where its moving
+    average over `smoothing` bins is the highest within `window` either side; nan for those missing
+    (the layering has died out)."""
+    s, n = density.column('s'), density.column('density')
+    half = smoothing // 2
+    smooth = [sum(n[max(0, j - half):j + half + 1]) / len(n[max(0, j - half):j + half + 1]) for j in range(len(n))]
+    peaks = []
+    for j in range(len(s)):
+        if s[j] <= beyond or smooth[j] <= 0:
+            continue
+        around = [smooth[k] for k in range(len(s)) if abs(s[k] - s[j]) <= window]
+        if smooth[j] >= max(around) and (not peaks or s[j] - peaks[-1] > window):
+            peaks.append(s[j])
+    return (peaks + [float('nan')] * count)[:count]
+
+
 def decay(strain, psi, level=math.exp(-1.0)):
     """The first strain (or time) at which psi falls below `level`, linear between lags."""
     for j in range(1, len(psi)):
@@ -46,6 +63,11 @@ class Experiment:
                                                   key=lambda p: int(p.stem.rsplit('-', 1)[1]))] for t in self.TRACKS}
         self.msd = {t: [Table(p) for p in sorted((tables / f'track-{t}').glob('msd-layer-*.tsv'),
                                                   key=lambda p: int(p.stem.rsplit('-', 1)[1]))] for t in self.TRACKS}
+        self.density = {t: Table(tables / f'track-{t}' / 'density.tsv') for t in self.TRACKS}
+        # Beyond the beads' centres (s = 1/2, and the free spheres sunk between them) by the rough
+        # wall; beyond the contact layer (s = 1/2 + 0.3) by the smooth one.
+        self.peaks = density_peaks(self.density['sheared'], 1.0)
+        self.still_peaks = density_peaks(self.density['unsheared'], 0.8)
 
     def figure(self, name):
         return f'../{self.dir.name}/figures/{name}.pdf'
@@ -79,7 +101,7 @@ class Experiment:
             f"**The driven steady state.** Over production the rough wall's shear force is "
             f"{with_error(sheared['force_ratio'], sheared['force_ratio_err'])} of the weight and the dissipation "
             f"{with_error(sheared['power_ratio'], sheared['power_ratio_err'])} of gravity's power (means over blocks, "
-            'standard errors): the flow neither accelerates nor slows. The mean flow is '
+            f"standard errors): {self.steadiness(sheared)}. The mean flow is "
             f"{number(sheared['mean_flow'])} $\\sqrt{{gd}}$; it is sheared only within a few $d$ of the rough wall and "
             'slides as a plug along the smooth one (panel b).',
             '',
@@ -120,13 +142,23 @@ class Experiment:
         ]
         return '\n'.join(parts)
 
+    @staticmethod
+    def steadiness(run):
+        """Whether the balances close within three errors, said in words."""
+        gap, error = 1.0 - run['force_ratio'], run['force_ratio_err']
+        if abs(gap) <= 3 * error:
+            return 'within three errors the flow neither accelerates nor slows'
+        return (f"the force is {number(100 * abs(gap), 2)} % {'short of' if gap > 0 else 'above'} the weight, "
+                f"{number(abs(gap) / error, 2)} errors: the flow is still {'speeding up' if gap > 0 else 'slowing'}, "
+                'slowly')
+
     def layering_table(self):
-        rows = []
-        for k, paper in enumerate(PAPER_PEAKS, start=1):
-            sheared = self.layers['sheared'][k]['density_peak']
-            still = self.layers['unsheared'][k]['density_peak']
-            rows.append([f'{k} .. {k + 1}', number(paper), number(sheared), number(sheared - paper, 2), number(still)])
-        return markdown_table(['layer ($d$)', 'paper', 'rough wall, driven', 'difference', 'smooth wall, at rest'], rows)
+        rows = [[str(k), number(paper), number(sheared), number(sheared - paper, 2), number(still)]
+                for k, (paper, sheared, still) in enumerate(zip(PAPER_PEAKS, self.peaks, self.still_peaks), start=1)]
+        return (markdown_table(['peak', 'paper ($d$)', 'rough wall, driven', 'difference', 'smooth wall, at rest'], rows) +
+                '\n\nThe peaks are the first four maxima of the density profile (five 0.05 $d$ bins averaged, each '
+                'the highest within 0.3 $d$) beyond $s$ = 1 by the rough wall, and beyond the contact layer ($s$ = '
+                '0.8) by the smooth one, whose contact plane lies at $s$ = 1/2; -- where the profile has none.')
 
     def bias_rows(self):
         noisy, exact = self.layers['sheared-noisy'], self.layers['sheared']
@@ -166,13 +198,14 @@ class Experiment:
                  'its own memory); the centroid noise, uncorrelated between frames, adds a variance to $\\psi(0)$ '
                  'alone and so shortens it, and anticorrelates successive velocities that share a frame. '
                  if exact and min(exact) > 1 and noisy and min(noisy) < max(exact) else '')
-        text += (f'A negative region of the true $\\psi$ ({NEGATIVE_SIGMAS:g} errors below zero) lies in layers '
-                 f'{", ".join(map(str, negative_true)) or "none"}; the method with noise shows one in layers '
-                 f'{", ".join(map(str, negative_noisy)) or "none"}')
+        def layers(ks):
+            return 'no layer' if not ks else ('layer ' if len(ks) == 1 else 'layers ') + ', '.join(map(str, ks))
+        text += (f'A negative region of the true $\\psi$ ({NEGATIVE_SIGMAS:g} errors below zero) lies in '
+                 f'{layers(negative_true)}; the method with noise shows one in {layers(negative_noisy)}')
         if hidden:
-            text += f', so it hides the true one in layers {", ".join(map(str, hidden))}'
+            text += f', so it hides the true one in {layers(hidden)}'
         if false:
-            text += f', of which layers {", ".join(map(str, false))} are the noise\'s own'
+            text += f': in {layers(false)} it is the noise\'s own'
         return text + '.'
 
     def unsheared_table(self):
@@ -194,12 +227,12 @@ class Experiment:
                 break
             row = [f'{k} .. {k + 1}']
             for r in (s, u):
-                row.append(with_error(r.get('q6_xz', float('nan')), r.get('q6_xz_err', float('nan'))))
-                row.append(with_error(r.get('psi6_squared_xz', float('nan')), r.get('psi6_squared_xz_err', float('nan'))))
-                row.append(with_error(r.get('q6_xy', float('nan')), r.get('q6_xy_err', float('nan'))))
+                for name in ('q6_xz', 'psi6_squared_xz', 'q6_xy', 'psi6_squared_xy'):
+                    row.append(with_error(r.get(name, float('nan')), r.get(name + '_err', float('nan'))))
             rows.append(row)
         return markdown_table(['layer ($d$)', 'driven $q_6$ (x-z)', '$|\\psi_6|^2$ (x-z)', '$q_6$ (x-y)',
-                               'at rest $q_6$ (x-z)', '$|\\psi_6|^2$ (x-z)', '$q_6$ (x-y)'], rows)
+                               '$|\\psi_6|^2$ (x-y)', 'at rest $q_6$ (x-z)', '$|\\psi_6|^2$ (x-z)', '$q_6$ (x-y)',
+                               '$|\\psi_6|^2$ (x-y)'], rows)
 
     # ---------------------------------------------------------------- the claims
 
@@ -249,9 +282,12 @@ class Experiment:
         late = [j for j in range(len(t)) if t[j] > 0 and y[j] > 0]
         slope = (math.log(y[late[-1]]) - math.log(y[late[len(late) // 2]])) / (
             math.log(t[late[-1]]) - math.log(t[late[len(late) // 2]])) if len(late) > 3 else float('nan')
-        peaks = [exact[k]['density_peak'] for k in range(1, 5)]
+        peaks = self.peaks
         rows.append([texts[4], f'density peaks {", ".join(number(p, 3) for p in peaks)} $d$; layer 1 '
                      f'MSD$_y$ late slope {number(slope, 2)}',
-                     'supported' if slope < 0.9 else 'not supported',
-                     'MSD$_y$ of layer 1 rising slower than linearly (log slope below 0.9) over the second half of its lags'])
+                     ('supported, but by the method itself: a sphere counted only while inside its 1 $d$ layer '
+                      'cannot move more than 1 $d$ across it, so MSD$_y$ saturates in any layer' if slope < 0.9
+                      else 'not supported'),
+                     'four density peaks by the rough wall, and MSD$_y$ of layer 1 rising slower than linearly (log '
+                     'slope below 0.9) over the second half of its lags'])
         return rows

@@ -169,6 +169,34 @@ run.seed = 1"
   expect_error "run name" "[runs.\"a b\"]
 run.seed = 1
 $good_fits"
+  channel='[runs.c]
+scene = { geometry = "channel" }
+sample.correlator = "off"'
+  expect_error "tracks.t.set must name a set of" "[runs.a]
+run.seed = 1
+[tracks.t]
+set = \"a\"
+$good_fits"
+  expect_error "tracks.t.colour is not a track setting" "$channel
+[tracks.t]
+set = \"c\"
+colour = 1"
+  expect_error "tracks.t.layers must be a whole number" "$channel
+[tracks.t]
+set = \"c\"
+layers = 0"
+  expect_error "which track t does not write" "$channel
+[tracks.t]
+set = \"c\"
+layers = 3
+[figures.f]
+tracks = [\"t\"]
+track_tables = [\"psi-layer-3\"]"
+  expect_error "needs both tracks and track_tables" "$channel
+[tracks.t]
+set = \"c\"
+[figures.f]
+tracks = [\"t\"]"
   expect_error "sweeps.s.ladder must be true or false" "[sweeps.s]
 ladder = \"yes\"
 vary.n = { key = \"system.particles\", values = [108] }

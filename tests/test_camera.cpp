@@ -175,4 +175,83 @@ TEST_F(Camera, BadCameraKeysAreRefusedNamingThem) {
     }
 }
 
+// The file's text after its first line (edstat's command line).
+std::string after_first_line(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string all = text.str();
+    return all.substr(all.find('\n') + 1);
+}
+
+// edstat track --noise draws the camera's own numbers: a noise-free camera with --noise sigma and
+// --noise-seed the run's seed gives the tables of the camera with camera_noise = sigma, byte for byte.
+TEST_F(Camera, EdstatNoiseIsTheCamerasNoise) {
+    const fs::path added = dir_ / "noise-added", filmed = dir_ / "noise-filmed";
+    const std::string options = " --layers 4 --max-lag 10 --blocks 4";
+    ASSERT_EQ(run_status(std::string(EDSTAT_BINARY) + " track " + (dir_ / "plain.h5").string() + options +
+                         " --noise 0.05 --noise-seed 5 -o " + added.string(), dir_), 0);
+    ASSERT_EQ(run_status(std::string(EDSTAT_BINARY) + " track " + (dir_ / "noisy.h5").string() + options + " -o " + filmed.string(),
+                         dir_), 0);
+    for (const char* name : {"layers.tsv", "profile.tsv", "psi-layer-1.tsv", "msd-layer-2.tsv"})
+        EXPECT_EQ(after_first_line(added / name), after_first_line(filmed / name)) << name;
+}
+
+// A channel's run file ([scene] geometry = "channel"): its walls and balances in /results/channel,
+// which edstat balance reads (and refuses for a periodic run, naming it); edstat track takes the
+// channel's period for its planar order without --box.
+TEST_F(Camera, AChannelsRunFileHoldsItsWallsAndBalances) {
+    const fs::path toml = dir_ / "channel.toml", run = dir_ / "channel.h5";
+    std::ofstream(toml) << "[system]\nparticles = 500\npacking_fraction = 0.59\nstart = \"compressed\"\n[dynamics]\nrestitution = 0.9\n"
+                           "[run]\nseed = 8\nequilibration = 300\nproduction = 300\ncheckpoint_interval = 0\n"
+                           "[sample]\ncorrelator = \"off\"\nthermo_interval = 0.05\nsnapshot_interval = 1e9\ncamera_frames = 30\n"
+                           "camera_interval = 0.02\n[scene]\ngeometry = \"channel\"\n";
+    ASSERT_EQ(run_status(std::string(EDSIM_BINARY) + " run -q " + toml.string() + " -o " + run.string(), dir_), 0);
+    const h5::Handle file = h5::open_file(run.string());
+    const double L = std::cbrt(500 * M_PI / (6 * 0.59));
+    EXPECT_NEAR(h5::read_doubles(file, "/results/channel/width").at(0), L, 1e-12);
+    std::vector<hsize_t> dims;
+    const auto beads = h5::read_doubles(file, "/results/channel/beads", &dims);
+    ASSERT_EQ(dims.size(), 2u);
+    for (std::size_t b = 0; b < dims[0]; ++b) EXPECT_EQ(beads[3 * b + 1], 0.5);  // resting on the plate
+    const auto kept = h5::read_int64s(file, "/results/channel/kept");
+    const auto camera_x = h5::read_doubles(file, "/results/camera/x");
+    EXPECT_EQ(camera_x.size(), 30 * kept.size());
+    const fs::path table = dir_ / "balance.tsv";
+    ASSERT_EQ(run_status(std::string(EDSTAT_BINARY) + " balance --blocks 2 " + run.string() + " -o " + table.string(), dir_), 0);
+    const analysis::ReadTable balance = analysis::read_table(table.string());
+    ASSERT_EQ(balance.rows.size(), 1u);
+    auto column = [&](const std::string& name) {
+        std::size_t c = 0;
+        while (c < balance.columns.size() && balance.columns[c] != name) ++c;
+        return balance.rows[0].at(c);
+    };
+    EXPECT_EQ(column("weight"), static_cast<double>(kept.size()));  // N g with g = 1
+    // The rates by hand from the records: two blocks, each the change over its half of the records.
+    const auto time = h5::read_doubles(file, "/results/channel/balance/time");
+    const auto bead = h5::read_doubles(file, "/results/channel/balance/bead_impulse");
+    const auto work = h5::read_doubles(file, "/results/channel/balance/gravity_work");
+    const auto lost = h5::read_doubles(file, "/results/channel/balance/dissipated");
+    const std::size_t last = time.size() - 1, middle = last / 2;
+    auto rate = [&](const std::vector<double>& v, std::size_t stride) {
+        return 0.5 * ((v[stride * middle] - v[0]) / (time[middle] - time[0]) +
+                      (v[stride * last] - v[stride * middle]) / (time[last] - time[middle]));
+    };
+    EXPECT_NEAR(column("wall_force"), rate(bead, 3), 1e-9 * std::fabs(rate(bead, 3)));
+    EXPECT_NEAR(column("gravity_power"), rate(work, 1), 1e-9 * std::fabs(rate(work, 1)));
+    EXPECT_NEAR(column("dissipation"), rate(lost, 1), 1e-9 * std::fabs(rate(lost, 1)));
+    std::string err;
+    EXPECT_EQ(run_status(std::string(EDSTAT_BINARY) + " balance " + (dir_ / "plain.h5").string() + " -o " +
+                         (dir_ / "no-balance.tsv").string(), dir_, &err), 2);
+    EXPECT_NE(err.find("plain.h5: no /results/channel"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir_ / "no-balance.tsv"));
+    const fs::path tracks = dir_ / "channel-tracks";
+    ASSERT_EQ(run_status(std::string(EDSTAT_BINARY) + " track " + run.string() + " --layers 4 --max-lag 5 --blocks 3 -o " +
+                         tracks.string(), dir_), 0);
+    std::ifstream in(tracks / "layers.tsv");
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find("periodic of length"), std::string::npos);
+}
+
 }  // namespace

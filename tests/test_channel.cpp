@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <vector>
 
@@ -171,6 +172,21 @@ TEST(Channel, EnergyAndMomentumBalancesCloseToRoundOff) {
     EXPECT_EQ(sums.wall_impulse.x, 0.0);
 }
 
+// A start whose spheres overlap a bead or each other is refused: a pair that starts inside each
+// other and recedes would pass through unseen.
+TEST(Channel, AnOverlappingStartIsRefused) {
+    edmd::ChannelScene scene;
+    scene.length = 4.0;
+    scene.width = 4.0;
+    scene.gravity = 1.0;
+    scene.beads = {{1.0, 0.5, 1.0}};
+    const edmd::CollisionRule rule;
+    EXPECT_THROW(Channel(scene, rule, {{1.2, 1.3, 1.0}}, {{0, 0, 0}}), edmd::SimulationError);  // 0.82 d from the bead
+    EXPECT_THROW(Channel(scene, rule, {{2.0, 2.0, 2.0}, {2.5, 2.0, 2.0}}, {{0, 0, 0}, {0, 0, 0}}), edmd::SimulationError);
+    EXPECT_THROW(Channel(scene, rule, {{3.9, 2.0, 2.0}, {0.3, 2.0, 2.0}}, {{0, 0, 0}, {0, 0, 0}}), edmd::SimulationError);  // across x
+    EXPECT_NO_THROW(Channel(scene, rule, {{1.0, 1.5, 1.0}, {3.0, 2.0, 3.0}}, {{0, 0, 0}, {0, 0, 0}}));
+}
+
 TEST(Channel, ASavedStateContinuesBitForBit) {
     const RandomChannel start = random_channel(5, 4.0, 5.0, 14, 30, 1.0);
     edmd::CollisionRule rule;
@@ -234,6 +250,56 @@ TEST(ChannelSteadyState, TheRoughWallCarriesTheWeightAndDissipationBalancesGravi
     EXPECT_NEAR(f, 1.0, 4.0 * f_err) << "wall force / weight";
     EXPECT_NEAR(p, 1.0, 4.0 * p_err) << "dissipation / gravity's work";
     EXPECT_EQ(run.counters.overlaps, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// A channel run stopped in production and resumed from its checkpoint is the uninterrupted run,
+// bit for bit: its balance records, its camera and its final state.
+TEST(ChannelRun, AStoppedAndResumedRunIsTheUninterruptedOne) {
+    const std::string text =
+        "[system]\nparticles = 500\npacking_fraction = 0.59\nstart = \"compressed\"\n"
+        "[dynamics]\nrestitution = 0.9\n[run]\nseed = 23\nequilibration = 300\nproduction = 400\n"
+        "checkpoint_interval = 0\n[sample]\ncorrelator = \"off\"\nthermo_interval = 0.05\nsnapshot_interval = 1e9\n"
+        "camera_frames = 40\ncamera_interval = 0.02\ncamera_noise = 0.05\n[scene]\ngeometry = \"channel\"\n";
+    const edmd::RunConfig config = edmd::parse_config(text, "resume.toml");
+    const edmd::RunResult straight = edmd::execute_run(config);
+
+    char pattern[] = "/tmp/edsim_channel_resume_XXXXXX";
+    ASSERT_NE(mkdtemp(pattern), nullptr);
+    const std::string checkpoint = std::string(pattern) + "/run.h5.checkpoint";
+    volatile int stop = 0;
+    const std::int64_t into_production = config.equilibration_collisions() + (1 << 16);
+    edmd::CheckpointPolicy policy{checkpoint, false, &stop};
+    const auto stop_in_production = [&](std::int64_t done, std::int64_t, double) {
+        if (done >= into_production) stop = 1;
+    };
+    EXPECT_THROW(edmd::execute_run(config, stop_in_production, policy), edmd::Interrupted);
+    stop = 0;
+    policy.resume = true;
+    const edmd::RunResult resumed = edmd::execute_run(config, {}, policy);
+    std::filesystem::remove_all(pattern);
+
+    ASSERT_TRUE(straight.channel && resumed.channel);
+    const edmd::ChannelRecord &a = *straight.channel, &b = *resumed.channel;
+    ASSERT_EQ(a.times, b.times);
+    ASSERT_EQ(a.kinetic_energy, b.kinetic_energy);
+    for (std::size_t k = 0; k < a.sums.size(); ++k) {
+        ASSERT_EQ(a.sums[k].dissipated, b.sums[k].dissipated) << k;
+        ASSERT_EQ(a.sums[k].gravity_work, b.sums[k].gravity_work) << k;
+        ASSERT_EQ(a.sums[k].bead_impulse.x, b.sums[k].bead_impulse.x) << k;
+    }
+    ASSERT_EQ(straight.camera.times, resumed.camera.times);
+    ASSERT_EQ(straight.camera.positions.size(), resumed.camera.positions.size());
+    for (std::size_t k = 0; k < straight.camera.positions.size(); ++k)
+        for (int axis = 0; axis < 3; ++axis)
+            ASSERT_EQ(straight.camera.positions[k][axis], resumed.camera.positions[k][axis]) << k;
+    ASSERT_EQ(straight.final.positions.size(), resumed.final.positions.size());
+    for (std::size_t i = 0; i < straight.final.positions.size(); ++i)
+        for (int axis = 0; axis < 3; ++axis) ASSERT_EQ(straight.final.positions[i][axis], resumed.final.positions[i][axis]);
+    EXPECT_EQ(straight.counters.collisions, resumed.counters.collisions);
 }
 
 }  // namespace

@@ -283,3 +283,67 @@ TEST_F(Track, PlanarBondOrderPerLayerTellsALatticeFromRandomCentres) {
 }
 
 }  // namespace
+
+namespace {
+
+// Without --box the planes are open (a camera's window): a triangular lattice layer of 16 x 12
+// (spacing 1, rows sqrt(3)/2 apart) still shows q6 = 1 from the bonds of its centres 2 d inside
+// the window, where the hull's spurious edges do not reach.
+TEST_F(Track, AnOpenWindowsLatticeLayerShowsItsOrderAwayFromTheEdges) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "frame,particle,t,x,y,z\n";
+    for (int f = 0; f < 10; ++f) {
+        int id = 0;
+        for (int row = 0; row < 12; ++row)
+            for (int col = 0; col < 16; ++col)
+                csv << f << ',' << id++ << ',' << 0.1 * f << ',' << col + 0.5 * (row % 2) << ",1.5," << row * std::sqrt(3.0) / 2
+                    << '\n';
+    }
+    const fs::path table = write("open.csv", csv.str()), out = dir_ / "open";
+    ASSERT_EQ(track(table.string() + " --blocks 2 --q6-every 1 -o " + out.string()), 0);
+    const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
+    EXPECT_GT(at(layers, 1, "q6_xz"), 0.999);
+    EXPECT_GT(at(layers, 1, "psi6_squared_xz"), 0.999);
+}
+
+// The shear plane (x-y): a triangular lattice across the channel in one slab of z, periodic in x
+// with the box and open in y (the walls): every bond of the layer's centres, those along the
+// lattice's bottom row by the wall included, lies at a multiple of 60 degrees.
+TEST_F(Track, TheShearPlanesOrderComesFromSlabsAcrossTheChannel) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "frame,particle,t,x,y,z\n";
+    for (int f = 0; f < 10; ++f) {
+        int id = 0;
+        for (int row = 0; row < 8; ++row)
+            for (int col = 0; col < 16; ++col)
+                csv << f << ',' << id++ << ',' << 0.1 * f << ',' << col + 0.5 * (row % 2) << ',' << 1.0 + row * std::sqrt(3.0) / 2
+                    << ",0.5\n";
+    }
+    const fs::path table = write("shear-plane.csv", csv.str()), out = dir_ / "shear-plane";
+    ASSERT_EQ(track(table.string() + " --blocks 2 --box 16 --q6-every 1 -o " + out.string()), 0);
+    const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
+    EXPECT_GT(at(layers, 1, "q6_xy"), 0.999);
+    EXPECT_GT(at(layers, 3, "psi6_squared_xy"), 0.999);
+}
+
+// --noise adds the camera's Gaussian: spheres at rest then move by noise alone, and their MSD per
+// direction is 2 sigma^2 at every lag (500 spheres x 39 pairs a lag: 5 % statistical error at most;
+// the tolerance is 15 %). --velocity-frames fixes the displacement interval of every layer.
+TEST_F(Track, NoiseAddsItsVarianceAndTheVelocityIntervalCanBeFixed) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "frame,particle,t,x,y,z\n";
+    for (int f = 0; f < 40; ++f)
+        for (int id = 0; id < 500; ++id) csv << f << ',' << id << ',' << 0.1 * f << ',' << (id % 25) * 1.2 << ",1.5," << (id / 25) * 1.2 << '\n';
+    const fs::path table = write("still.csv", csv.str()), out = dir_ / "still";
+    ASSERT_EQ(track(table.string() + " --blocks 4 --layers 3 --noise 0.05 --noise-seed 3 --velocity-frames 3 -o " + out.string()), 0);
+    const analysis::ReadTable msd = analysis::read_table((out / "msd-layer-1.tsv").string());
+    for (std::size_t lag : {1u, 5u, 20u})
+        for (const char* column : {"msd_x", "msd_y", "msd_z"}) EXPECT_NEAR(at(msd, lag, column), 2 * 0.05 * 0.05, 0.15 * 0.005) << column << " " << lag;
+    const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(at(layers, k, "frames_per_velocity"), 3.0);
+}
+
+}  // namespace

@@ -24,7 +24,7 @@ LIST = Path(__file__).resolve().parent / "mutants.toml"
 # What each mutant faces: every test but the study DAG's (which compare golden hashes).
 TEST_SELECTIONS = [
     ["-L", "^(unit|physics)$"],
-    ["-R", r"^(Edstat\.|Cli\.|Camera\.|preset\.|EdsimRobustness\.|ProgressReporter\.|CollapseMessage\.|EdstatFuzz|study_preset-errors$)"],
+    ["-R", r"^(Edstat\.|Cli\.|Camera\.|Track\.|preset\.|EdsimRobustness\.|ProgressReporter\.|CollapseMessage\.|EdstatFuzz|study_preset-errors$)"],
 ]
 
 
