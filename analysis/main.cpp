@@ -98,8 +98,12 @@ void add_track_command(CLI::App& app, Options& o) {
         ->check(CLI::Range(std::int64_t{1}, std::int64_t{1} << 30));
     track->add_option("--blocks", o.track.blocks, "blocks of frames for the jackknife (default 10)")->check(CLI::Range(2, 1000));
     track->add_option("--box", o.track.box, "x and z periodic of this length (d): adds each layer's planar q6 in the "
-                                            "vorticity plane (default: an edsim channel's own length, else 0: none)")
+                                            "vorticity and shear planes (default: an edsim channel's own length, else "
+                                            "0: none)")
         ->check(CLI::NonNegativeNumber);
+    track->add_flag("--open-window", o.track.open_window,
+                    "without a box: the centres are a camera's open window (not unwrapped periodic ones), and q6 "
+                    "comes from the bonds of centres 2 d inside it");
     track->add_option("--velocity-frames", o.track.velocity_frames,
                       "every layer's displacement interval in frames, instead of the travel rule (a flow without mean "
                       "motion; default 0: the rule)")->check(CLI::Range(0, 1 << 30));

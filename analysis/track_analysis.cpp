@@ -459,19 +459,29 @@ Estimates vorticity_plane_order(const std::vector<TrackTable>& tables, const Tra
     return order_estimates(sums, o);
 }
 
-// The same in the shear plane (x-y): slabs 1 d thick in z, each triangulated across the whole
-// channel (periodic in x with o.box, open in y, where the walls are; open in x too without a box);
-// a layer's q6 in a slab from the bonds of its spheres (without a box, those 2 d inside the slab's
-// extent in x), averaged over slabs and frames.
+// Bonds of the shear plane longer than this are not counted: the walls leave the triangulation's
+// hull along the wall layer, whose edges join spheres that are no neighbours (two spheres by the
+// wall with a third between them, higher up); in a dense layer neighbours lie within 1.5 d (the
+// first minimum of the planar pair correlation is near 1.4 d).
+constexpr double longest_shear_plane_bond = 1.6;
+
+// The same in the shear plane (x-y): slabs of equal thickness, at least 1 d, across z, each
+// triangulated across the whole channel (periodic in x with o.box, open in y, where the walls
+// are; open in x too without a box); a layer's q6 in a slab from the bonds of its spheres (without
+// a box, those 2 d inside the slab's extent in x) no longer than longest_shear_plane_bond,
+// averaged over slabs and frames.
 Estimates shear_plane_order(const std::vector<TrackTable>& tables, const TrackOptions& o) {
     BlockSums sums(o.blocks, 3 * static_cast<std::size_t>(o.layers));
     const bool periodic = o.box > 0.0;
     for_each_order_frame(tables, o, [&](const TrackTable& t, int block, std::size_t begin, std::size_t end) {
         auto wrapped = [&](double w) { return periodic ? w - o.box * std::floor(w / o.box) : w; };
-        double z_low = INFINITY;
-        for (std::size_t r = begin; r < end; ++r) z_low = std::min(z_low, wrapped(t.z[r]));
+        double z_low = INFINITY, z_high = -INFINITY;
+        for (std::size_t r = begin; r < end; ++r) z_low = std::min(z_low, wrapped(t.z[r])), z_high = std::max(z_high, wrapped(t.z[r]));
+        const double span = periodic ? o.box : std::nextafter(z_high - z_low, INFINITY);
+        const double thickness = span / std::max(1.0, std::floor(span));
         std::map<long, std::vector<std::size_t>> slabs;
-        for (std::size_t r = begin; r < end; ++r) slabs[static_cast<long>(std::floor(wrapped(t.z[r]) - z_low))].push_back(r);
+        for (std::size_t r = begin; r < end; ++r)
+            slabs[static_cast<long>(std::floor((wrapped(t.z[r]) - z_low) / thickness))].push_back(r);
         for (const auto& [slab, rows] : slabs) {
             if (rows.size() < 3) continue;
             std::vector<double> u, v;
@@ -487,6 +497,7 @@ Estimates shear_plane_order(const std::vector<TrackTable>& tables, const TrackOp
             } catch (const InputError&) {
                 continue;  // points on one line: no bonds to order
             }
+            std::erase_if(bonds, [](const PlaneBond& b) { return std::hypot(b.du, b.dv) > longest_shear_plane_bond; });
             const std::vector<char> inside = away_from_edges(u, v, !periodic, false);
             for (int k = 0; k < o.layers; ++k) {
                 std::vector<char> counted(u.size());
@@ -565,18 +576,25 @@ TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTab
         for (const auto& [name, unit] : {std::pair{"true_decay_strain", "1"}, {"true_decay_strain_err", "1"}, {"true_decay_time", "time"},
                                           {"true_decay_time_err", "time"}, {"true_psi_min", "1"}, {"true_psi_min_err", "1"}})
             layers.columns.push_back({name, unit});
-    const Estimates q6_xz = vorticity_plane_order(tables, o), q6_xy = shear_plane_order(tables, o);
-    for (const char* name : {"q6_xz", "q6_xz_err", "psi6_squared_xz", "psi6_squared_xz_err", "q6_xy", "q6_xy_err",
-                             "psi6_squared_xy", "psi6_squared_xy_err"})
-        layers.columns.push_back({name, "1"});
-    const std::string bonds = o.box > 0.0 ? "periodic of length " + format_number(o.box) + " d"
-                                          : "open: only the bonds of centres 2 d inside the layer's extent";
-    layers.notes.push_back("q6_xz: the planar bond order of the layer's centres in the vorticity plane (x-z, " + bonds +
-                           "; Delaunay bonds), q6 = |sum exp(6 i theta)| / B, averaged over every " +
-                           std::to_string(o.q6_every) + "th frame; q6_xy the same in the shear plane (x-y) over slabs 1 d "
-                           "thick in z triangulated across the channel (" +
-                           (o.box > 0.0 ? std::string("periodic in x") : std::string("open, bonds of centres 2 d inside in x")) +
-                           "; open in y); psi6_squared its estimate without the 1/sqrt(B) floor of random bonds");
+    const bool order = o.box > 0.0 || o.open_window;
+    Estimates q6_xz, q6_xy;
+    if (order) {
+        q6_xz = vorticity_plane_order(tables, o);
+        q6_xy = shear_plane_order(tables, o);
+        for (const char* name : {"q6_xz", "q6_xz_err", "psi6_squared_xz", "psi6_squared_xz_err", "q6_xy", "q6_xy_err",
+                                 "psi6_squared_xy", "psi6_squared_xy_err"})
+            layers.columns.push_back({name, "1"});
+        const std::string bonds = o.box > 0.0 ? "periodic of length " + format_number(o.box) + " d"
+                                              : "open: only the bonds of centres 2 d inside the layer's extent";
+        layers.notes.push_back("q6_xz: the planar bond order of the layer's centres in the vorticity plane (x-z, " + bonds +
+                               "; Delaunay bonds), q6 = |sum exp(6 i theta)| / B, averaged over every " +
+                               std::to_string(o.q6_every) + "th frame; q6_xy the same in the shear plane (x-y) over slabs of "
+                               "equal thickness (at least 1 d) in z triangulated across the channel (" +
+                               (o.box > 0.0 ? std::string("periodic in x") : std::string("open, bonds of centres 2 d inside in x")) +
+                               "; open in y; bonds longer than " + format_number(longest_shear_plane_bond) +
+                               " d left out, the hull's along the walls); psi6_squared its estimate without the 1/sqrt(B) "
+                               "floor of random bonds");
+    }
     for (int k = 0; k < o.layers; ++k) {
         LayerResult layer = layer_tables(all, k, o, profile.mean_flow[k], profile.strain_rate[k], command);
         std::vector<double> row = {static_cast<double>(k), k * o.layer_width, (k + 1) * o.layer_width, peaks[k],
@@ -586,11 +604,12 @@ TrackTables tables_of(const std::vector<Tracks>& all, const std::vector<TrackTab
             row.push_back(layer.bias[m]);
             row.push_back(layer.bias_error[m]);
         }
-        for (const Estimates* q6 : {&q6_xz, &q6_xy})
-            for (int m = 0; m < 2; ++m) {
-                row.push_back(q6->value[2 * k + m]);
-                row.push_back(q6->error[2 * k + m]);
-            }
+        if (order)
+            for (const Estimates* q6 : {&q6_xz, &q6_xy})
+                for (int m = 0; m < 2; ++m) {
+                    row.push_back(q6->value[2 * k + m]);
+                    row.push_back(q6->error[2 * k + m]);
+                }
         layers.rows.push_back(row);
         out.psi.push_back(std::move(layer.psi));
         out.msd.push_back(std::move(layer.msd));

@@ -33,6 +33,10 @@ struct TrackOptions {
     // length `box` (a simulation's); 0 = not computed. Every q6_every-th frame is used.
     double box = 0.0;
     std::int64_t q6_every = 10;
+    // Without a box: true = the planes are a camera's open window (q6 from the bonds of centres
+    // away from its edges); false = no q6 (the coordinates may be unwrapped periodic ones, whose
+    // neighbours lie a period away).
+    bool open_window = false;
     // > 0: every layer's displacement interval, in frames, instead of the travel rule (a flow without
     // mean motion, where the rule has no interval to give).
     int velocity_frames = 0;

@@ -21,10 +21,13 @@ namespace {
 
 // Faces of a cell: 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z.
 // The first t >= 0 at which x0 + v t + ½ a t² passes `level` moving in `direction` (±1); `never`
-// if it does not. A sphere already past the level (by round-off) and moving on crosses now.
+// if it does not. A sphere at or past the level (by round-off) crosses now when it moves on, or
+// starts to (at rest, accelerated outward), or when its parabola never comes back to the level:
+// it has left, and a crossing found later would never come.
 double face_time(double x0, double v, double a, double level, int direction) {
     const double gap = level - x0;
-    if (direction * gap <= 0.0 && direction * v > 0.0) return 0.0;
+    const bool at_or_past = direction * gap <= 0.0;
+    if (at_or_past && (direction * v > 0.0 || (v == 0.0 && direction * a > 0.0))) return 0.0;
     double best = never;
     auto accept = [&](double t) {
         if (t >= 0.0 && direction * (v + a * t) > 0.0 && t < best) best = t;
@@ -34,7 +37,7 @@ double face_time(double x0, double v, double a, double level, int direction) {
         return best;
     }
     const double discriminant = v * v + 2.0 * a * gap;
-    if (discriminant < 0.0) return never;
+    if (discriminant < 0.0) return at_or_past ? 0.0 : never;
     const double q = -0.5 * (v + std::copysign(std::sqrt(discriminant), v));  // Numerical Recipes 5.6
     accept(q / (0.5 * a));
     if (q != 0.0) accept(-gap / q);

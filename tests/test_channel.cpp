@@ -187,6 +187,49 @@ TEST(Channel, AnOverlappingStartIsRefused) {
     EXPECT_NO_THROW(Channel(scene, rule, {{1.0, 1.5, 1.0}, {3.0, 2.0, 3.0}}, {{0, 0, 0}, {0, 0, 0}}));
 }
 
+// The TC model (Luding & McNamara): within tc_time of a sphere's previous collision its collisions
+// are elastic. With a TC time longer than the run, only each sphere's first collision dissipates:
+// once all have collided, the dissipated energy stops growing, bit for bit.
+TEST(Channel, WithinTheTcTimeCollisionsAreElastic) {
+    const RandomChannel start = random_channel(6, 4.0, 5.0, 14, 30, 1.0);
+    edmd::CollisionRule rule;
+    rule.restitution = 0.5;
+    rule.tc_time = 1e9;
+    Channel sim(start.scene, rule, start.positions, start.velocities);
+    sim.begin_averaging();
+    sim.run_collisions(3000);
+    const double early = sim.sums_at(sim.time()).dissipated;
+    sim.run_collisions(20000);
+    EXPECT_GT(early, 0.0);
+    EXPECT_EQ(sim.sums_at(sim.time()).dissipated, early);
+    rule.tc_time = 0.0;  // without it every collision dissipates
+    Channel plain(start.scene, rule, start.positions, start.velocities);
+    plain.begin_averaging();
+    plain.run_collisions(3000);
+    const double plain_early = plain.sums_at(plain.time()).dissipated;
+    plain.run_collisions(100);
+    EXPECT_GT(plain.sums_at(plain.time()).dissipated, plain_early);
+}
+
+// A sphere that turns round just inside a cell face it has crossed by round-off (a review's case):
+// left a few ulp past the +x face of its new cell with v_x ~ -1e-7, its parabola never comes back
+// to the face, so the crossing is now; before the fix it kept the cell it had left for ever,
+// missed every collision beyond it and ran out of events.
+TEST(Channel, ASphereLeftPastAFaceByRoundOffCrossesIt) {
+    edmd::ChannelScene scene;
+    scene.length = 10.473757973717033;
+    scene.width = 4.0;
+    scene.gravity = 4.5568217073930919;
+    const edmd::CollisionRule rule;
+    Channel sim(scene, rule, {{10.126836994984393, 2.0, 0.5236}, {1.0, 2.0, 2.5}},
+                {{-2.5265976025566776, 0.0, 0.0}, {0.0, 0.0, 0.7}});
+    while (sim.time() < 5.01) sim.step();
+    const Vec3 r = sim.position_at(0, sim.time());
+    EXPECT_GE(r.x, -1e-9);
+    EXPECT_LT(r.x, scene.length + 1e-9);
+    EXPECT_GT(sim.image(0)[0], 0);  // it has gone round the box along the flow
+}
+
 TEST(Channel, ASavedStateContinuesBitForBit) {
     const RandomChannel start = random_channel(5, 4.0, 5.0, 14, 30, 1.0);
     edmd::CollisionRule rule;

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -301,10 +302,31 @@ TEST_F(Track, AnOpenWindowsLatticeLayerShowsItsOrderAwayFromTheEdges) {
                     << '\n';
     }
     const fs::path table = write("open.csv", csv.str()), out = dir_ / "open";
-    ASSERT_EQ(track(table.string() + " --blocks 2 --q6-every 1 -o " + out.string()), 0);
+    ASSERT_EQ(track(table.string() + " --blocks 2 --q6-every 1 --open-window -o " + out.string()), 0);
     const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
     EXPECT_GT(at(layers, 1, "q6_xz"), 0.999);
     EXPECT_GT(at(layers, 1, "psi6_squared_xz"), 0.999);
+    // Without --open-window (or a box) no q6: unwrapped periodic centres would bond a period apart.
+    const fs::path plain = dir_ / "open-plain";
+    ASSERT_EQ(track(table.string() + " --blocks 2 -o " + plain.string()), 0);
+    const analysis::ReadTable without = analysis::read_table((plain / "layers.tsv").string());
+    EXPECT_EQ(std::find(without.columns.begin(), without.columns.end(), "q6_xz"), without.columns.end());
+}
+
+// The walls leave the shear plane's triangulation a hull along the wall layer: a zigzag row by the
+// wall (y = 1.0 at even x, 1.4 at odd x, nothing below or above) has hull edges 2 d long at
+// theta = 0 between spheres that are no neighbours. Its true bonds lie at +-21.8 degrees, so q6 =
+// |cos(6 x 21.8 deg)| = 0.6547; the hull's edges, were they counted, would pull it to 0.17.
+TEST_F(Track, TheShearPlaneLeavesOutTheHullsEdgesAlongTheWall) {
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "frame,particle,t,x,y,z\n";
+    for (int f = 0; f < 10; ++f)
+        for (int id = 0; id < 16; ++id) csv << f << ',' << id << ',' << 0.1 * f << ',' << id << ',' << (id % 2 ? 1.4 : 1.0) << ",0.5\n";
+    const fs::path table = write("zigzag.csv", csv.str()), out = dir_ / "zigzag";
+    ASSERT_EQ(track(table.string() + " --blocks 2 --box 16 --q6-every 1 -o " + out.string()), 0);
+    const analysis::ReadTable layers = analysis::read_table((out / "layers.tsv").string());
+    EXPECT_NEAR(at(layers, 1, "q6_xy"), std::fabs(std::cos(6.0 * std::atan(0.4))), 1e-9);
 }
 
 // The shear plane (x-y): a triangular lattice across the channel in one slab of z, periodic in x
