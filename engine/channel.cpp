@@ -371,6 +371,16 @@ void Channel::retune_calendar() {
 
 Vec3 Channel::position_at(int i, double t) const { return position_of(particles_[i], t); }
 
+bool Channel::in_own_cell(int i, double t, double tolerance) const {
+    const Particle& p = particles_[i];
+    const Vec3 r = position_of(p, t);
+    const int c[3] = {p.cell % cells_x_, (p.cell / cells_x_) % cells_y_, p.cell / (cells_x_ * cells_y_)};
+    const double width[3] = {cell_width_x_, cell_width_y_, cell_width_x_};
+    for (int axis = 0; axis < 3; ++axis)
+        if (r[axis] < c[axis] * width[axis] - tolerance || r[axis] > (c[axis] + 1) * width[axis] + tolerance) return false;
+    return true;
+}
+
 Vec3 Channel::continuous_position_at(int i, double t) const {
     Vec3 r = position_of(particles_[i], t);
     r.x += images_[static_cast<std::size_t>(i)][0] * scene_.length;

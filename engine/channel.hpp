@@ -88,6 +88,9 @@ public:
     Vec3 continuous_position_at(int i, double t) const;
     Vec3 velocity_at(int i, double t) const;
     std::array<std::int32_t, 2> image(int i) const { return images_[static_cast<std::size_t>(i)]; }  // boxes crossed in x, z
+    // The invariant of the cell lists, for tests: sphere i at time t lies inside the cell it is
+    // filed in, to within `tolerance` (a sphere filed in a wrong cell misses partners).
+    bool in_own_cell(int i, double t, double tolerance) const;
     double kinetic_energy_at(double t) const;  // ½ Σ |v|², lab frame
     Vec3 momentum_at(double t) const;          // Σ v
 

@@ -132,6 +132,19 @@ void check_against_brute_force(const RandomChannel& start, double restitution, i
     EXPECT_GT(kinds_seen[ChannelStep::plate] + kinds_seen[ChannelStep::wall], 0);
 }
 
+// The cell lists' invariant after every event of a random channel under strong gravity: each
+// sphere lies in the cell it is filed in (1e-9 d: the round-off of a crossing at the face).
+TEST(Channel, EverySphereStaysInTheCellItIsFiledIn) {
+    const RandomChannel start = random_channel(7, 4.0, 5.0, 14, 30, 5.0);
+    edmd::CollisionRule rule;
+    rule.restitution = 0.9;
+    Channel sim(start.scene, rule, start.positions, start.velocities);
+    for (int step = 0; step < 20000; ++step) {
+        sim.step();
+        for (int i = 0; i < sim.size(); ++i) ASSERT_TRUE(sim.in_own_cell(i, sim.time(), 1e-9)) << "sphere " << i << ", step " << step;
+    }
+}
+
 TEST(Channel, EveryCollisionIsTheBruteForcesUnderGravity) {
     check_against_brute_force(random_channel(1, 4.0, 5.0, 14, 30, 1.0), 0.9, 3000);
 }
