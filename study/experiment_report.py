@@ -98,7 +98,7 @@ class Experiment:
             'displacements over the time in which the layer\'s mean flow moves 0.1 $d$) and, over the same pairs, the '
             'true instantaneous velocities.' + cost,
             '',
-            f"**The driven steady state.** Over production the rough wall's shear force is "
+            f"**The drive.** Over production the rough wall's shear force is "
             f"{with_error(sheared['force_ratio'], sheared['force_ratio_err'])} of the weight and the dissipation "
             f"{with_error(sheared['power_ratio'], sheared['power_ratio_err'])} of gravity's power (means over blocks, "
             f"standard errors): {self.steadiness(sheared)}. The mean flow is "
@@ -144,13 +144,15 @@ class Experiment:
 
     @staticmethod
     def steadiness(run):
-        """Whether the balances close within three errors, said in words."""
-        gap, error = 1.0 - run['force_ratio'], run['force_ratio_err']
-        if abs(gap) <= 3 * error:
-            return 'within three errors the flow neither accelerates nor slows'
-        return (f"the force is {number(100 * abs(gap), 2)} % {'short of' if gap > 0 else 'above'} the weight, "
-                f"{number(abs(gap) / error, 2)} errors: the flow is still {'speeding up' if gap > 0 else 'slowing'}, "
-                'slowly')
+        """Whether the balances close within three errors, said in words. The momentum balance makes
+        1 - force_ratio the mean flow's acceleration in units of g."""
+        off = [(1.0 - run[k], run[k + '_err']) for k in ('force_ratio', 'power_ratio')]
+        if all(abs(gap) <= 3 * error for gap, error in off):
+            return 'within three errors of each the flow neither accelerates nor slows'
+        gap = off[0][0]
+        return (f"not yet steady: the mean flow still {'accelerates' if gap > 0 else 'decelerates'} at "
+                f"{number(100 * abs(gap), 2)} % of g (one minus the force ratio), and the energy balance is "
+                f"{number(abs(off[1][0]) / off[1][1], 2)} errors from closing")
 
     def layering_table(self):
         rows = [[str(k), number(paper), number(sheared), number(sheared - paper, 2), number(still)]
