@@ -464,7 +464,7 @@ def fill(template, study):
         tables['section:' + name] = getattr(methods, 'section_' + name) if methods else (lambda: not_built)
     tables['section:experiment'] = study.experiment.section if study.experiment else (
         lambda: '*Not built: this report was made without the `experiment` preset (`make all PRESET=experiment`, '
-                'about 12 minutes on two cores; then `make all` again shows it here).*')
+                'about 20 minutes, most of it one sheared channel on one core; then `make all` again shows it here).*')
     tables['section:tails'] = study.tails.section if study.tails else (
         lambda: '*Not built: this report was made without the `tails` preset (`make all PRESET=tails`, about an hour '
                 'on two cores; then `make all` again shows it here).*')
