@@ -26,9 +26,10 @@ do for [pass = 1:2] {
   set ylabel 'spheres per frame and per d of s'
   set xrange [0:8]
   set key top right
+  do for [p in "1.57 2.54 3.49 4.48"] { set arrow from real(p), graph 0 to real(p), graph 1 nohead lc rgb '#999999' dt 2 }
   plot density_sheared using (column(d_s)):(column(d_n)) with lines ls 1 title 'rough wall, driven', \
-       density_unsheared using (column(u_s)):(column(u_n)) with lines ls 2 title 'smooth walls, at rest', \
-       for [p in "1.57 2.54 3.49 4.48"] '+' using (real(p)):(0):(0):(4) every ::0::0 with vectors nohead lc rgb '#999999' dt 2 notitle
+       density_unsheared using (column(u_s)):(column(u_n)) with lines ls 2 title 'smooth walls, at rest'
+  unset arrow
   unset xrange
   unset multiplot
   unset output
