@@ -19,31 +19,7 @@ using simulation_internal::overlap_noise;
 
 namespace {
 
-// Faces of a cell: 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z.
-// The first t >= 0 at which x0 + v t + ½ a t² passes `level` moving in `direction` (±1); `never`
-// if it does not. A sphere at or past the level (by round-off) crosses now when it moves on, or
-// starts to (at rest, accelerated outward), or when its parabola never comes back to the level:
-// it has left, and a crossing found later would never come.
-double face_time(double x0, double v, double a, double level, int direction) {
-    const double gap = level - x0;
-    const bool at_or_past = direction * gap <= 0.0;
-    if (at_or_past && (direction * v > 0.0 || (v == 0.0 && direction * a > 0.0))) return 0.0;
-    double best = never;
-    auto accept = [&](double t) {
-        if (t >= 0.0 && direction * (v + a * t) > 0.0 && t < best) best = t;
-    };
-    if (a == 0.0) {
-        if (v != 0.0) accept(std::max(0.0, gap / v));
-        return best;
-    }
-    const double discriminant = v * v + 2.0 * a * gap;
-    if (discriminant < 0.0) return at_or_past ? 0.0 : never;
-    const double q = -0.5 * (v + std::copysign(std::sqrt(discriminant), v));  // Numerical Recipes 5.6
-    accept(q / (0.5 * a));
-    if (q != 0.0) accept(-gap / q);
-    return best;
-}
-
+// Faces of a cell: 0 −x, 1 +x, 2 −y, 3 +y, 4 −z, 5 +z; face_crossing_time (wall_kernels.hpp) finds when.
 int wrap(int index, int count, int& image) {
     image = index < 0 ? -1 : (index >= count ? 1 : 0);
     return index - image * count;
@@ -99,13 +75,7 @@ Channel::Channel(ChannelScene scene, const CollisionRule& rule, std::vector<Vec3
 // A start in which two spheres, or a sphere and a bead, overlap by more than the round-off of a
 // packing would let them pass through each other: refused, naming them.
 void Channel::check_start() const {
-    const double L = scene_.length;
-    auto apart = [&](Vec3 a, Vec3 b) {
-        Vec3 d = a - b;
-        d.x -= L * std::round(d.x / L);
-        d.z -= L * std::round(d.z / L);
-        return norm(d);
-    };
+    auto apart = [&](Vec3 a, Vec3 b) { return norm(nearest_separation(a, b)); };
     for (int i = 0; i < size(); ++i) {
         const Particle& p = particles_[i];
         const int cx = p.cell % cells_x_, cy = (p.cell / cells_x_) % cells_y_, cz = p.cell / (cells_x_ * cells_y_);
@@ -127,6 +97,13 @@ void Channel::check_start() const {
                                                   describe_time(apart(p.position, scene_.beads[static_cast<std::size_t>(b)])) + " d apart");
                 }
     }
+}
+
+Vec3 Channel::nearest_separation(Vec3 a, Vec3 b) const {
+    Vec3 d = a - b;
+    d.x -= scene_.length * std::round(d.x / scene_.length);
+    d.z -= scene_.length * std::round(d.z / scene_.length);
+    return d;
 }
 
 int Channel::cell_of(Vec3 r) const {
@@ -171,12 +148,12 @@ double Channel::crossing_time(const Particle& p, int& face) const {
     auto offer = [&](double t, int f) {
         if (t < best) best = t, face = f;
     };
-    offer(face_time(p.position.x, p.velocity.x, g, cx * cell_width_x_, -1), 0);
-    offer(face_time(p.position.x, p.velocity.x, g, (cx + 1) * cell_width_x_, 1), 1);
-    if (cy > 0) offer(face_time(p.position.y, p.velocity.y, 0.0, cy * cell_width_y_, -1), 2);
-    if (cy < cells_y_ - 1) offer(face_time(p.position.y, p.velocity.y, 0.0, (cy + 1) * cell_width_y_, 1), 3);
-    offer(face_time(p.position.z, p.velocity.z, 0.0, cz * cell_width_x_, -1), 4);
-    offer(face_time(p.position.z, p.velocity.z, 0.0, (cz + 1) * cell_width_x_, 1), 5);
+    offer(face_crossing_time(p.position.x, p.velocity.x, g, cx * cell_width_x_, -1), 0);
+    offer(face_crossing_time(p.position.x, p.velocity.x, g, (cx + 1) * cell_width_x_, 1), 1);
+    if (cy > 0) offer(face_crossing_time(p.position.y, p.velocity.y, 0.0, cy * cell_width_y_, -1), 2);
+    if (cy < cells_y_ - 1) offer(face_crossing_time(p.position.y, p.velocity.y, 0.0, (cy + 1) * cell_width_y_, 1), 3);
+    offer(face_crossing_time(p.position.z, p.velocity.z, 0.0, cz * cell_width_x_, -1), 4);
+    offer(face_crossing_time(p.position.z, p.velocity.z, 0.0, (cz + 1) * cell_width_x_, 1), 5);
     return best;
 }
 
@@ -323,9 +300,7 @@ void Channel::check_overlap(double overlap) {
 
 void Channel::collide_pair(int i, int j) {
     Particle &p = particles_[i], &q = particles_[j];
-    Vec3 separation = p.position - q.position;  // the image in contact: nearest in x and z
-    separation.x -= scene_.length * std::round(separation.x / scene_.length);
-    separation.z -= scene_.length * std::round(separation.z / scene_.length);
+    const Vec3 separation = nearest_separation(p.position, q.position);  // the image in contact
     check_overlap(1.0 - norm(separation));
     const CollisionOutcome out = resolve_collision(restitution_for(i, j), separation, p.velocity - q.velocity);
     p.velocity += out.delta_v_i;
@@ -338,9 +313,7 @@ void Channel::collide_pair(int i, int j) {
 
 void Channel::collide_bead(int i, int b) {
     Particle& p = particles_[i];
-    Vec3 separation = p.position - scene_.beads[static_cast<std::size_t>(b)];
-    separation.x -= scene_.length * std::round(separation.x / scene_.length);
-    separation.z -= scene_.length * std::round(separation.z / scene_.length);
+    const Vec3 separation = nearest_separation(p.position, scene_.beads[static_cast<std::size_t>(b)]);
     check_overlap(1.0 - norm(separation));
     Vec3 impulse;
     sums_.dissipated += resolve_fixed_collision(restitution_for(i, -1), separation, p.velocity, impulse);

@@ -121,6 +121,7 @@ private:
     void predict(int i);
     double crossing_time(const Particle& p, int& face) const;  // relative to now
     int cell_of(Vec3 r) const;
+    Vec3 nearest_separation(Vec3 a, Vec3 b) const;  // a − b through the nearest image in x and z
     void check_start() const;
     void cross(int i, int face);
     void collide_pair(int i, int j);

@@ -1,5 +1,5 @@
 // The physics of a free sphere under a uniform acceleration (gravity) against what does not move:
-// a fixed sphere of the same diameter (a rough wall's bead), a flat wall, a cell face. Two free
+// a fixed sphere of the same diameter (a rough wall's bead), a cell face. Two free
 // spheres under one gravity keep a linear relative motion (kernels.hpp serves them); a free sphere
 // against a fixed one moves on a parabola, and their contact is a root of a quartic. Free
 // functions without state, checked against a brute-force search in tests/test_wall_kernels.cpp.
@@ -110,26 +110,29 @@ inline double resolve_fixed_collision(double restitution, Vec3 separation, Vec3&
     return 0.5 * (1.0 - restitution * restitution) * vn * vn;
 }
 
-// The first time in [0, horizon) at which a coordinate x0 + v t + ½ a t² reaches `level` (a flat
-// wall's contact plane, a cell face); `never` if it does not. Roots in the cancellation-free form.
-inline double reach_time(double x0, double v, double a, double level, double horizon) {
-    const double gap = level - x0;  // solve ½ a t² + v t − gap = 0 for the least t > 0
-    double t = never;
+// The first t >= 0 at which a coordinate x0 + v t + ½ a t² passes `level` moving in `direction`
+// (±1): a cell face, from inside the cell towards it. `never` if it does not. Roots in the
+// cancellation-free form (Numerical Recipes 5.6). A coordinate at or past the level (by round-off)
+// crosses now when it moves on, or starts to (at rest, accelerated outward), or when its parabola
+// never comes back to the level: it has left, and a crossing found later would never come.
+inline double face_crossing_time(double x0, double v, double a, double level, int direction) {
+    const double gap = level - x0;
+    const bool at_or_past = direction * gap <= 0.0;
+    if (at_or_past && (direction * v > 0.0 || (v == 0.0 && direction * a > 0.0))) return 0.0;
+    double best = never;
+    auto accept = [&](double t) {
+        if (t >= 0.0 && direction * (v + a * t) > 0.0 && t < best) best = t;
+    };
     if (a == 0.0) {
-        if (v != 0.0 && gap / v > 0.0) t = gap / v;
-        else if (gap == 0.0) t = 0.0;
-    } else {
-        const double discriminant = v * v + 2.0 * a * gap;
-        if (discriminant >= 0.0) {
-            const double root = std::sqrt(discriminant);
-            // The two roots, q / (a/2) and (−gap) / q with q = −(v + sign(v) root) / 2 (Numerical Recipes 5.6).
-            const double q = -0.5 * (v + std::copysign(root, v));
-            const double roots[2] = {q / (0.5 * a), q != 0.0 ? -gap / q : never};
-            for (const double r : roots)
-                if (r >= 0.0 && r < t) t = r;
-        }
+        if (v != 0.0) accept(std::max(0.0, gap / v));
+        return best;
     }
-    return t < horizon ? t : never;
+    const double discriminant = v * v + 2.0 * a * gap;
+    if (discriminant < 0.0) return at_or_past ? 0.0 : never;
+    const double q = -0.5 * (v + std::copysign(std::sqrt(discriminant), v));
+    accept(q / (0.5 * a));
+    if (q != 0.0) accept(-gap / q);
+    return best;
 }
 
 }  // namespace edmd

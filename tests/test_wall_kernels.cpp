@@ -122,18 +122,26 @@ TEST(WallKernels, AFixedSphereReversesTheNormalVelocityAndTakesTheImpulse) {
     EXPECT_NEAR(0.5 * edmd::dot(before, before) - 0.5 * edmd::dot(velocity, velocity), lost, 1e-14);
 }
 
-TEST(WallKernels, ACoordinateUnderGravityReachesALevelAtTheRightRoot) {
-    // x = t - t^2/2: reaches 0.4 at 1 - sqrt(0.2), never 0.6 (the apex is 0.5), -0.5 on the way back
-    // at 1 + sqrt(2).
-    EXPECT_NEAR(edmd::reach_time(0, 1, -1, 0.4, 10), 1 - std::sqrt(0.2), 1e-15);
-    EXPECT_EQ(edmd::reach_time(0, 1, -1, 0.6, 10), edmd::never);
-    EXPECT_NEAR(edmd::reach_time(0, 1, -1, -0.5, 10), 1 + std::sqrt(2.0), 1e-14);
-    // Without acceleration, linear; behind a receding coordinate, never; beyond the horizon, never.
-    EXPECT_NEAR(edmd::reach_time(1, -2, 0, 0, 10), 0.5, 1e-15);
-    EXPECT_EQ(edmd::reach_time(1, 2, 0, 0, 10), edmd::never);
-    EXPECT_EQ(edmd::reach_time(0, 1, -1, 0.4, 0.5), edmd::never);
+TEST(WallKernels, ACoordinateUnderGravityReachesAFaceAtTheRightRoot) {
+    // x = t - t^2/2: reaches 0.4 (moving up) at 1 - sqrt(0.2), never 0.6 (the apex is 0.5), -0.5
+    // (moving down) on the way back at 1 + sqrt(2).
+    EXPECT_NEAR(edmd::face_crossing_time(0, 1, -1, 0.4, 1), 1 - std::sqrt(0.2), 1e-15);
+    EXPECT_EQ(edmd::face_crossing_time(0, 1, -1, 0.6, 1), edmd::never);
+    EXPECT_NEAR(edmd::face_crossing_time(0, 1, -1, -0.5, -1), 1 + std::sqrt(2.0), 1e-14);
+    // Without acceleration, linear; behind a receding coordinate, never.
+    EXPECT_NEAR(edmd::face_crossing_time(1, -2, 0, 0, -1), 0.5, 1e-15);
+    EXPECT_EQ(edmd::face_crossing_time(1, 2, 0, 0, -1), edmd::never);
     // A tiny time under strong gravity: the cancellation-free root keeps its digits.
-    EXPECT_NEAR(edmd::reach_time(0, 1e3, -1, 1e-6, 10), 1e-9, 1e-21);
+    EXPECT_NEAR(edmd::face_crossing_time(0, 1e3, -1, 1e-6, 1), 1e-9, 1e-21);
+    // Just past a face by round-off: moving on, or at rest and accelerated outward, it crosses now;
+    // turning back short of the face (its parabola never returns to it), it has left: now too;
+    // moving back in with nothing to turn it, never.
+    EXPECT_EQ(edmd::face_crossing_time(1.0 + 1e-15, 0.5, 0.0, 1.0, 1), 0.0);
+    EXPECT_EQ(edmd::face_crossing_time(1.0, 0.0, 1.0, 1.0, 1), 0.0);
+    EXPECT_EQ(edmd::face_crossing_time(1.0 + 1e-12, -1e-7, 1.0, 1.0, 1), 0.0);
+    EXPECT_EQ(edmd::face_crossing_time(1.0 + 1e-15, -0.5, 0.0, 1.0, 1), edmd::never);
+    // Entering through a face it just crossed, it does not cross it again at once.
+    EXPECT_EQ(edmd::face_crossing_time(1.0, 0.5, 0.0, 1.0, -1), edmd::never);
 }
 
 }  // namespace
