@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Engine throughput on the fluid: collisions per second and peak memory against N, elastic at rest
 # and e = 0.9 sheared at gamma-dot = 1, at the packing fractions PHIS, with the observers off (the
-# engine alone) and on (the paper's sampling: psi and MSD every 0.005 by multiple-tau, thermo every
-# 1, snapshots every 10).
+# engine alone), on (the paper's sampling: psi and MSD every 0.005 by multiple-tau, thermo every
+# 1, snapshots every 10) and on2 (the same, run with --threads 2: the correlator's sums on a second
+# thread while the engine goes on; same results, the CPU they take moves to the second core).
 #
 # What is timed. For each (N, phi) a fluid is grown once, untimed: an edsim run with start =
 # "compressed" (Lubachevsky-Stillinger growth at growth_rate GROWTH_RATE) and RELAX collisions per
@@ -30,8 +31,8 @@
 # than its config OUTDIR/starts/N<N>_phi<phi>.toml (rewritten only when its text changes, e.g. by
 # another GROWTH_RATE or RELAX); delete OUTDIR/starts to grow all of them again.
 #
-# How long: the default (SIZES to 10^6, PHIS 0.50, observers off and on, REPEATS 3, 4x10^6
-# collisions) makes 60 timed runs, about 20 minutes on one core of a 2-core EPYC, plus the growth
+# How long: the default (SIZES to 10^6, PHIS 0.50, observers off, on and on2, REPEATS 3, 4x10^6
+# collisions) makes 90 timed runs, about 30 minutes on one core of a 2-core EPYC, plus the growth
 # of the five starts the first time (about 15 minutes, most of it N = 10^6) and the summaries
 # (with an O(N) Q6 seconds; with an O(N^2) one 15 s each at N = 32000, then SUMMARY_BUDGET once); peak
 # memory about 2 GB (N = 10^6 with observers on). Runs one process at a time.
@@ -51,7 +52,7 @@ edstat=$2
 out=$3
 sizes=$(printf '%s\n' ${SIZES:-500 4000 32000 256000 1000000} | sort -n | tr '\n' ' ')  # ascending
 phis=${PHIS:-"0.50"}
-observer_modes=${OBSERVERS:-"off on"}
+observer_modes=${OBSERVERS:-"off on on2"}
 repeats=${REPEATS:-3}
 collisions=${COLLISIONS:-4000000}    # timed per run
 equilibration=${EQUILIBRATION:-20}   # collisions per sphere before the timing, sheared
@@ -84,8 +85,8 @@ grow_start() {
   echo "bench: N=$1 phi=$2: start Z $(z_of_run "$stem.h5" "$1") over its last 10 collisions per sphere" >&2
 }
 
-columns=(N phi restitution shear_rate observers neighbours collisions_per_s_median collisions_per_s_min
-  collisions_per_s_max on_over_off peak_kib bytes_per_particle observer_bytes_per_particle
+columns=(N phi restitution shear_rate observers threads neighbours collisions_per_s_median collisions_per_s_min
+  collisions_per_s_max on_over_off cpu_on_over_off peak_kib bytes_per_particle observer_bytes_per_particle
   whole_run_collisions_per_s_median start_s_median Q6 solid_fraction_max Z Z_CS Z_over_Z_CS)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 {
@@ -93,7 +94,9 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   echo "# engine $("$edsim" --version), analysis $("$edstat" --version)"
   echo "# starts: for each (N, phi) one fluid, start = \"compressed\" (growth_rate $growth_rate) then $relax + 10 collisions per sphere elastic at rest, seed 1: OUTDIR/starts/; every run starts from its last frame (start = \"file\", its velocities)"
   echo "# collisions_per_s: the production rate of $collisions collisions after 1 (elastic) or $equilibration (sheared) collisions per sphere; median, min, max of $repeats runs of one trajectory"
-  echo "# on_over_off: observers on against off, the median over $repeats pairs of runs made in turn (off, on, off, on, ...); 0.77 = observers take 30 % of the run"
+  echo "# on_over_off: observers on (on2) against off, the median over $repeats pairs of runs made in turn (off, on, on2, off, on, on2, ...); 0.77 = observers take 30 % of the run"
+  echo "# cpu_on_over_off: the same ratio of collisions per CPU second (user + system, every thread, the whole run): what the observers cost, wherever they run"
+  echo "# threads: edsim run --threads (2: the correlator summed on a second thread, the same results; its rings keep one batch more)"
   echo "# observer_bytes_per_particle: (peak with observers on - peak with them off) / N at the same N: the correlator's rings, its reference and the snapshots held"
   echo "# whole_run_collisions_per_s: the run's collisions over its whole wall time (start and equilibration included); start_s: edsim's set-up, reading and checking the start file"
   echo "# neighbours: what neighbours = \"auto\" takes (lists at rest from phi = 0.4 up, cells under shear or below)"
@@ -104,8 +107,8 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
   (IFS=$'\t'; echo "${columns[*]}")
 } > "$table.partial"
 smallest=$(printf '%s\n' $sizes | head -1)
-# run_point CONFIG: one timed run; sets line to edsim's summary line.
-run_point() { line=$("$edsim" run "$1" -o "$work/run.h5" --quiet 2>&1 | grep ' collisions in '); }
+# run_point CONFIG [EDSIM OPTIONS]: one timed run; sets line to edsim's summary line.
+run_point() { line=$("$edsim" run "$1" -o "$work/run.h5" --quiet "${@:2}" 2>&1 | grep ' collisions in '); }
 declare -A base_peak=()
 for phi in $phis; do
   for n in $sizes; do grow_start "$n" "$phi"; done
@@ -120,26 +123,34 @@ for phi in $phis; do
       per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
       declare -A rates=() whole=() start=() peak=()
       for observers in $observer_modes; do
+        [ "$observers" = on2 ] && continue  # on2 runs on's config
         config="$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
         if [ "$observers" = off ]; then sample=$sample_off; else sample=$sample_on; fi
         printf "[system]\nstart = \"file\"\nstart_file = \"%s\"\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = %s\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n$sample" \
           "$starts/N${n}_phi${phi}.h5" "$e" "$rate" "$settle" "$per_particle" > "$config"
-        peak[$observers]=0
       done
+      for observers in $observer_modes; do peak[$observers]=0; done
       # The modes run in turn (off, on, off, on, ...), so that both see the machine as it is: the
       # ratio on/off is taken run pair by run pair and its median reported.
-      ratios=()
+      declare -A ratios=() cpu_ratios=()
       for _ in $(seq "$repeats"); do
         for observers in $observer_modes; do
-          run_point "$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
+          if [ "$observers" = on2 ]; then
+            run_point "$out/configs/N${n}_phi${phi}_${case}_observers-on.toml" --threads 2
+          else
+            run_point "$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
+          fi
           whole[$observers]+=" $(pick "$line" '.* collisions in [0-9.e+-]+ s \(([0-9.e+-]+) \/s;.*')"
           this=$(pick "$line" '.*; production ([0-9.e+-]+) \/s[;)].*')
+          per_cpu=$(awk -v c="$(pick "$line" '.*: ([0-9]+) collisions in .*')" -v s="$(pick "$line" '.*, cpu ([0-9.e+-]+) s on .*')" \
+            'BEGIN { printf "%.6g", c / s }')
           rates[$observers]+=" $this"
           start[$observers]+=" $(pick "$line" '.*; start ([0-9.e+-]+) s\).*')"
           kib=$(pick "$line" '.*peak memory ([0-9]+) KiB.*')
           [ "$kib" -gt "${peak[$observers]}" ] && peak[$observers]=$kib
-          if [ "$observers" = off ]; then off_rate=$this; elif [ -n "${off_rate:-}" ]; then
-            ratios+=("$(awk -v a="$this" -v b="$off_rate" 'BEGIN { printf "%.4f", a / b }')")
+          if [ "$observers" = off ]; then off_rate=$this off_per_cpu=$per_cpu; elif [ -n "${off_rate:-}" ]; then
+            ratios[$observers]+=" $(awk -v a="$this" -v b="$off_rate" 'BEGIN { printf "%.4f", a / b }')"
+            cpu_ratios[$observers]+=" $(awk -v a="$per_cpu" -v b="$off_per_cpu" 'BEGIN { printf "%.4f", a / b }')"
           fi
         done
         off_rate=
@@ -173,17 +184,20 @@ for phi in $phis; do
           bytes=$(awk -v k="${peak[$observers]}" -v b="${base_peak[$key]}" -v n="$n" -v s="$smallest" \
             'BEGIN { printf "%.0f", (k - b) * 1024 / (n - s) }')
         fi
-        ratio=- observer_bytes=-
-        if [ "$observers" = on ] && [ "${#ratios[@]}" -gt 0 ]; then
-          ratio=$(printf '%s\n' "${ratios[@]}" | sort -g | median_of)
-          observer_bytes=$(awk -v a="${peak[on]}" -v b="${peak[off]}" -v n="$n" 'BEGIN { printf "%.0f", (a - b) * 1024 / n }')
+        ratio=- cpu_ratio=- observer_bytes=-
+        if [ "$observers" != off ] && [ -n "${ratios[$observers]:-}" ]; then
+          ratio=$(printf '%s\n' ${ratios[$observers]} | sort -g | median_of)
+          cpu_ratio=$(printf '%s\n' ${cpu_ratios[$observers]} | sort -g | median_of)
+          observer_bytes=$(awk -v a="${peak[$observers]}" -v b="${peak[off]}" -v n="$n" 'BEGIN { printf "%.0f", (a - b) * 1024 / n }')
         fi
-        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" \
-          "$rate" "$observers" "$neighbours" "$median" "$min" "$max" "$ratio" "${peak[$observers]}" "$bytes" \
-          "$observer_bytes" "$whole_median" "$start_median" "$q6" "$solid" "$z" "$z_cs" "$z_ratio" >> "$table.partial"
-        echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s (on/off $ratio), peak ${peak[$observers]} KiB, Q6 $q6, Z $z (Z_CS $z_cs)" >&2
+        threads=1
+        [ "$observers" = on2 ] && threads=2
+        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$n" "$phi" "$e" \
+          "$rate" "$observers" "$threads" "$neighbours" "$median" "$min" "$max" "$ratio" "$cpu_ratio" "${peak[$observers]}" \
+          "$bytes" "$observer_bytes" "$whole_median" "$start_median" "$q6" "$solid" "$z" "$z_cs" "$z_ratio" >> "$table.partial"
+        echo "bench: N=$n phi=$phi $case observers $observers: median $median collisions/s (on/off $ratio, per CPU second $cpu_ratio), peak ${peak[$observers]} KiB, Q6 $q6, Z $z (Z_CS $z_cs)" >&2
       done
-      unset rates whole start peak
+      unset rates whole start peak ratios cpu_ratios
     done
   done
 done

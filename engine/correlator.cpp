@@ -45,6 +45,9 @@ Correlator::Correlator(int particles, const CorrelatorShape& shape, int blocks)
         throw std::invalid_argument("Correlator: need averaging >= 2 and points a multiple of averaging, at least "
                                     "twice it");
     const int top = shape.levels - 1;
+    // The samples a level's values must cover beyond the lags: the batch being summed, and in the
+    // background the next one, written meanwhile.
+    const std::int64_t span = shape.summing == Summing::now ? shape.batch : 2 * std::int64_t{shape.batch};
     std::int64_t scale = 1;
     for (int l = 0; l < shape.levels; ++l) {
         Level level;
@@ -53,24 +56,26 @@ Correlator::Correlator(int particles, const CorrelatorShape& shape, int blocks)
         for (int j = l == 0 ? 0 : p / m; j < p; ++j) sums_.lag_steps.push_back(j * scale);
         // The values it may still need: the multiples of m^l from p m^l before the batch's first
         // sample to its last, less those that belong to the levels above (every m-th).
-        const std::int64_t multiples = p + 1 + (shape.batch - 1) / scale;
+        const std::int64_t multiples = p + 1 + (span - 1) / scale;
         level.slots = static_cast<int>(l == top ? multiples : multiples - multiples / m);
         levels_.push_back(std::move(level));
         if (l < top && scale > (std::int64_t{1} << 50) / m)
             throw std::invalid_argument("Correlator: the longest lag overflows (fewer levels)");
         scale *= m;
     }
-    velocity_slots_ = p - 1 + shape.batch;
+    velocity_slots_ = static_cast<int>(p - 1 + span);
     velocity_.assign(static_cast<std::size_t>(velocity_slots_) * 3 * stride_, 0.0f);
     origin_.assign(3 * stride_, 0.0f);
     sums_.resize(blocks);
+    if (shape.summing != Summing::now) helper_ = std::make_unique<BackgroundTask>(shape.summing == Summing::deferred);
 }
 
-Correlator Correlator::exact(int particles, int lags, int blocks, double interval) {
+Correlator Correlator::exact(int particles, int lags, int blocks, double interval, Summing summing) {
     CorrelatorShape shape;
     shape.levels = 1;
     shape.points = lags;
     shape.interval = interval;
+    shape.summing = summing;
     return Correlator(particles, shape, blocks);
 }
 
@@ -152,8 +157,16 @@ void Correlator::add_lag(const LagTerms& lag, const kernels::LagRun& run) {
 
 void Correlator::sum_batch() {
     const std::int64_t first = summed_, end = samples_;
+    const int block = batch_block_;
     summed_ = samples_;
     if (first == end) return;
+    if (helper_)
+        helper_->start([this, first, end, block] { sum_range(first, end, block); });
+    else
+        sum_range(first, end, block);
+}
+
+void Correlator::sum_range(std::int64_t first, std::int64_t end, int block) {
     const int p = shape_.points, m = shape_.averaging;
     terms_.clear();
     lags_.clear();
@@ -188,7 +201,7 @@ void Correlator::sum_batch() {
         }
     }
     const std::size_t lag_count = sums_.lags();
-    const std::size_t block_start = static_cast<std::size_t>(batch_block_) * lag_count;
+    const std::size_t block_start = static_cast<std::size_t>(block) * lag_count;
     for (std::size_t k = 0; k < lags_.size(); ++k)
         sums_.origins[block_start + lags_[k].index] += static_cast<std::int64_t>(runs_[k].count);
     // Tile by tile, in groups of lags of one kind (the level-0 lags come first); each tile's sums
@@ -218,6 +231,7 @@ void Correlator::sum_batch() {
 
 const CorrelationSums& Correlator::finish() {
     sum_batch();
+    wait_for_sums();
     return sums_;
 }
 
@@ -238,9 +252,13 @@ void Correlator::transfer(Archive& archive, Self& s) {
     CorrelationSums::transfer(archive, s.sums_);
 }
 
-void Correlator::save(StateWriter& out) const { transfer(out, *this); }
+void Correlator::save(StateWriter& out) const {
+    wait_for_sums();
+    transfer(out, *this);
+}
 
 void Correlator::restore(StateReader& in) {
+    wait_for_sums();
     const std::size_t velocity_size = velocity_.size();
     const CorrelationSums shape = sums_;
     transfer(in, *this);
@@ -251,7 +269,10 @@ void Correlator::restore(StateReader& in) {
                 (reference_.empty() ? samples_ == 0 : reference_.size() == static_cast<std::size_t>(particles_));
     for (const Level& level : levels_)
         fits = fits && (level.values.empty() || level.values.size() == static_cast<std::size_t>(level.slots) * 3 * stride_);
-    if (!fits) throw CheckpointError("checkpoint: the correlator does not match the config's");
+    // The background's rings keep one batch more: a run resumes with the --threads it started with.
+    if (!fits)
+        throw CheckpointError("checkpoint: the correlator does not match the config's, or the run was started with "
+                              "another --threads");
 }
 
 }  // namespace edmd

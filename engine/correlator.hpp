@@ -34,13 +34,21 @@
 // batch (at most 16 × 16 terms a lane), then added into the double sums. The lanes are written out,
 // so every vector width gives the same bits; the cadence is fixed by the sample count and the
 // blocks, so a resumed run gives the bits of an uninterrupted one.
+//
+// In the background (shape.summing): a full batch is summed on a helper thread while the caller
+// samples the next one. The rings keep one batch more, so that the samples written meanwhile never
+// reach the slots the sums read; the sums are the same operations in the same order, so the bits
+// are those of summing in the foreground. The caller's core no longer waits for the sums: what
+// they cost moves to a second core, it does not shrink.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
+#include "background_task.hpp"
 #include "checkpoint.hpp"
 #include "correlator_kernels.hpp"
 #include "huge_pages.hpp"
@@ -74,17 +82,22 @@ struct SampleSlot {
     float* displacement[3];
 };
 
+// Where each batch is summed: at once; on a helper thread while the caller samples the next batch;
+// or, for tests, deferred to when the next batch is handed over (background_task.hpp).
+enum class Summing { now, background, deferred };
+
 struct CorrelatorShape {
     int levels = 20, points = 16, averaging = 2;
     int batch = 16;           // samples summed together (a power of two is not required)
     double interval = 0.005;  // δ, the time between samples: the window averages divide by it
+    Summing summing = Summing::now;  // background, deferred: the same bits, one batch more of rings
 };
 
 class Correlator {
 public:
     Correlator(int particles, const CorrelatorShape& shape, int blocks);
     // Every lag 0 .. lags − 1 at every origin: one level of `lags` points.
-    static Correlator exact(int particles, int lags, int blocks, double interval);
+    static Correlator exact(int particles, int lags, int blocks, double interval, Summing summing = Summing::now);
 
     // The next sample, written in two steps so that the sampler writes straight into the rings:
     // the first sample's D is the reference (set_reference, once, before its slot is asked for);
@@ -119,7 +132,15 @@ private:
     const float* displacement(std::int64_t sample) const;  // the D columns of a stored sample
     float* displacement_slot(std::int64_t sample);
     const float* velocity(std::int64_t sample) const;
+    // Hands the samples not yet summed to sum_range, on the helper thread when there is one.
     void sum_batch();
+    // Adds the pairs whose newer sample is in [first, end) to block `block`'s sums. Reads only the
+    // rings' slots of samples before `end`, the shape and the scratch below, and writes only the
+    // sums and the scratch: that is what lets it run beside the sampling of the next batch.
+    void sum_range(std::int64_t first, std::int64_t end, int block);
+    void wait_for_sums() const {
+        if (helper_) helper_->wait();
+    }
 
     int particles_;
     std::size_t stride_;  // particles rounded up to whole lanes; the padding stays zero
@@ -150,6 +171,7 @@ private:
     std::vector<kernels::LagRun> runs_;
     void add_lag(const LagTerms& lag, const kernels::LagRun& run);
     std::vector<double> tile_sums_;      // 12 per lag: one tile's sums
+    std::unique_ptr<BackgroundTask> helper_;  // Summing::background and deferred only
 };
 
 }  // namespace edmd

@@ -56,9 +56,15 @@ void print_keys() {
                   << k.allowed << " | " << k.meaning << " |\n";
 }
 
+// User and system CPU seconds of the whole process, every thread's (a run resumed counts its own).
+double cpu_seconds(const rusage& usage) {
+    auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+    return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
 void print_summary(const std::string& output_path, const edmd::RunConfig& config, const edmd::RunResult& run) {
     rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
+    getrusage(RUSAGE_SELF, &usage);  // every thread's
     if (run.channel) {
         // The channel's steady state: the rough wall carries the weight of the free spheres.
         const auto& record = *run.channel;
@@ -78,19 +84,22 @@ void print_summary(const std::string& output_path, const edmd::RunConfig& config
     const auto averages = edmd::production_averages(run);
     std::fprintf(stderr,
                  "edsim: %s: N=%lld phi=%.4g e=%.4g shear=%.4g: %lld collisions in %.2f s (%.3g /s; production %.3g /s; "
-                 "start %.2f s), T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB (correlator %.0f B per sphere)\n",
+                 "start %.2f s), T=%.6g, overlaps=%lld (max %.2g d), peak memory %ld KiB (correlator %.0f B per sphere), "
+                 "cpu %.2f s on %d thread%s\n",
                  output_path.c_str(), static_cast<long long>(config.particles), config.packing_fraction,
                  config.restitution, config.shear_rate, static_cast<long long>(run.counters.collisions),
                  run.wall_seconds, static_cast<double>(run.counters.collisions) / run.wall_seconds,
                  run.production_wall_seconds > 0 ? static_cast<double>(run.production_collisions) / run.production_wall_seconds : 0.0,
                  run.start_wall_seconds,
                  averages.temperature, static_cast<long long>(run.counters.overlaps), run.counters.max_overlap,
-                 usage.ru_maxrss, static_cast<double>(run.correlator_bytes) / static_cast<double>(config.particles));
+                 usage.ru_maxrss, static_cast<double>(run.correlator_bytes) / static_cast<double>(config.particles),
+                 cpu_seconds(usage), run.threads, run.threads == 1 ? "" : "s");
 }
 
 struct RunRequest {
     std::string config_path, output_path;
     bool resume = false, quiet = false;
+    edmd::RunResources resources;
 };
 
 int run_command(const RunRequest& request) {
@@ -121,7 +130,7 @@ int run_command(const RunRequest& request) {
     }
     edmd::RunResult run;
     try {
-        run = edmd::execute_run(config, progress, checkpoints, start_progress);
+        run = edmd::execute_run(config, progress, checkpoints, start_progress, request.resources);
     } catch (const edmd::SimulationError&) {
         reporter.finish();
         // A failed run is a result, not an unfinished one: its checkpoint would only lead the
@@ -149,6 +158,11 @@ int main(int argc, char** argv) {
     run->add_option("-o,--output", request.output_path, "the run file to write (HDF5)")->required();
     run->add_flag("--resume", request.resume, "continue from the checkpoint OUTPUT.checkpoint of an interrupted run");
     run->add_flag("-q,--quiet", request.quiet, "no progress lines (the summary at the end and errors remain)");
+    run->add_option("--threads", request.resources.threads,
+                    "cores the run may use: 2 sums the correlator on a second thread while the engine goes on "
+                    "(the same bytes as 1; resume with the number the run started with)")
+        ->check(CLI::Range(1, 2))
+        ->capture_default_str();
     app.add_subcommand("keys", "print the config keys with units, defaults and allowed ranges");
     std::string checked_path;
     CLI::App* check = app.add_subcommand("check", "validate a config without running it (exit 0 if it would run)");

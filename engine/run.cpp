@@ -71,7 +71,7 @@ void transfer_frames(StateReader& in, std::vector<Snapshot>& frames) {
 }  // namespace
 
 RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const CheckpointPolicy& checkpoints,
-                      const StartProgressFn& start_progress) {
+                      const StartProgressFn& start_progress, const RunResources& resources) {
     if (config.geometry == "channel") return execute_channel_run(config, progress, checkpoints, start_progress);
     double seconds_before = 0.0;  // wall time of the runs this one resumes
     const WallClock seconds(seconds_before);
@@ -82,15 +82,17 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     Simulation sim(make_dynamics(config), std::move(start.positions), std::move(start.velocities));
     const int n = sim.size();
     std::optional<Correlator> correlator;
+    const Summing summing = resources.threads > 1 ? Summing::background : Summing::now;
     if (config.correlator == "exact")
         correlator.emplace(Correlator::exact(n, static_cast<int>(config.exact_lags), static_cast<int>(config.blocks),
-                                             config.interval));
+                                             config.interval, summing));
     if (config.correlator == "multitau") {
         CorrelatorShape shape;
         shape.levels = static_cast<int>(config.multitau_levels);
         shape.points = static_cast<int>(config.multitau_points);
         shape.averaging = static_cast<int>(config.multitau_averaging);
         shape.interval = config.interval;
+        shape.summing = summing;
         correlator.emplace(n, shape, static_cast<int>(config.blocks));
     }
     bool averaging = false;
@@ -250,6 +252,7 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     if (correlator) {
         run.correlations = correlator->finish();
         run.correlator_bytes = correlator->stored_bytes();
+        run.threads = resources.threads;
     }
     run.production = sim.averages();
     run.final = take_snapshot(sim);

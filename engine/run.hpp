@@ -72,6 +72,7 @@ struct RunResult {
     std::vector<SolidFractionRecord> solid_fraction_blocks;  // the record at each production block's end
     std::int64_t samples = 0;
     std::size_t correlator_bytes = 0;  // what the correlator's rings held at the end (memory per run)
+    int threads = 1;  // threads used: 2 when a correlator was summed in the background (results never depend on it)
     Counters counters;
     double neighbour_shell = 0.0;  // the shell of the neighbour lists the run used; 0: cell lists
     std::int64_t equilibration_collisions = 0, production_collisions = 0;
@@ -101,6 +102,12 @@ struct CheckpointPolicy {
     const volatile int* stop_requested = nullptr;  // set (by a signal handler): save and stop
 };
 
+// The cores a run may use, which never change its results: with 2 the correlator sums each batch
+// on a second thread while the engine goes on (correlator.hpp).
+struct RunResources {
+    int threads = 1;
+};
+
 // A run stopped on request after writing its checkpoint.
 struct Interrupted : std::runtime_error {
     using std::runtime_error::runtime_error;
@@ -110,7 +117,7 @@ struct Interrupted : std::runtime_error {
 // checkpoint to resume from is missing or bad, Interrupted when stopped on request.
 // A stop requested during the start (before any checkpoint exists) throws Interrupted too.
 RunResult execute_run(const RunConfig& config, const ProgressFn& progress = {}, const CheckpointPolicy& checkpoints = {},
-                      const StartProgressFn& start_progress = {});
+                      const StartProgressFn& start_progress = {}, const RunResources& resources = {});
 
 // The channel's run ([scene] geometry = "channel", run_channel.cpp): the start cut into the channel,
 // equilibration, production with the balance records and the camera; no correlator, no snapshots.

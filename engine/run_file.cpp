@@ -217,9 +217,12 @@ void write_parameters(hid_t file, const RunResult& run) {
                      run.wall_seconds > 0 ? static_cast<double>(c.collisions) / run.wall_seconds : 0.0, "1/s");
     h5::write_scalar(counters, "production_wall_time", run.production_wall_seconds, "s");
     h5::write_scalar(counters, "start_wall_time", run.start_wall_seconds, "s");
-    // What the correlator's rings held at the end, per sphere (deterministic: the shape and the samples).
+    // What the correlator's rings held at the end, per sphere (deterministic: the shape, the samples
+    // and the threads, since summing in the background keeps one batch more).
     h5::write_scalar(counters, "correlator_bytes_per_sphere",
                      static_cast<double>(run.correlator_bytes) / static_cast<double>(run.config.particles), "B");
+    // 2 when edsim run --threads 2 summed the correlator on a second thread (the same results).
+    h5::write_scalar(counters, "threads", static_cast<std::int64_t>(run.threads));
 }
 
 // The virtual camera's frames as a track table (analysis/README.md, "Track tables"): one row per

@@ -84,13 +84,17 @@ std::string read_bytes(const fs::path& path) {
     return s.str();
 }
 
-// Run files of identical runs agree byte for byte once the four wall-clock datasets are blanked.
-void expect_same_run_file(const fs::path& a_path, const fs::path& b_path) {
+// Run files of identical runs agree byte for byte once the four wall-clock datasets are blanked
+// (and `also`: runs on other --threads differ in the threads and the rings' bytes too).
+void expect_same_run_file(const fs::path& a_path, const fs::path& b_path, std::vector<const char*> also = {}) {
     std::string a = read_bytes(a_path), b = read_bytes(b_path);
     ASSERT_EQ(a.size(), b.size());
     const auto file = common::h5::open_file(a_path.string());
-    for (const char* name : {"/parameters/counters/wall_time", "/parameters/counters/collisions_per_second",
-                             "/parameters/counters/production_wall_time", "/parameters/counters/start_wall_time"}) {
+    std::vector<const char*> blanked = {"/parameters/counters/wall_time", "/parameters/counters/collisions_per_second",
+                                        "/parameters/counters/production_wall_time",
+                                        "/parameters/counters/start_wall_time"};
+    blanked.insert(blanked.end(), also.begin(), also.end());
+    for (const char* name : blanked) {
         const haddr_t at = common::h5::dataset_offset(file, name);
         ASSERT_NE(at, HADDR_UNDEF) << name;
         a.replace(at, 8, 8, '\0');
@@ -161,6 +165,37 @@ TEST_F(Cli, KilledAndResumedRunWritesTheSameFileAsAnUninterruptedOne) {
         fs::remove(dir_ / "whole.h5");
         fs::remove(out);
     }
+}
+
+// --threads 2 sums the correlator on a second thread: the same run file but for the threads and the
+// rings' bytes; a run killed on two threads resumes on two, and is refused on one.
+TEST_F(Cli, TwoThreadsWriteTheSameResultsAndResumeOnlyOnTwo) {
+    const std::string config = write_config("long.toml", checkpointed_run);
+    ASSERT_EQ(run("run " + config + " -o " + (dir_ / "one.h5").string()).status, 0);
+    ASSERT_EQ(run("run " + config + " -o " + (dir_ / "two.h5").string() + " --threads 2").status, 0);
+    const std::vector<const char*> differ = {"/parameters/counters/threads",
+                                             "/parameters/counters/correlator_bytes_per_sphere"};
+    expect_same_run_file(dir_ / "one.h5", dir_ / "two.h5", differ);
+    const auto one = common::h5::open_file((dir_ / "one.h5").string());
+    const auto two = common::h5::open_file((dir_ / "two.h5").string());
+    EXPECT_EQ(common::h5::read_int64s(one, differ[0]).at(0), 1);
+    EXPECT_EQ(common::h5::read_int64s(two, differ[0]).at(0), 2);
+    EXPECT_GT(common::h5::read_doubles(two, differ[1]).at(0), common::h5::read_doubles(one, differ[1]).at(0))
+        << "the background keeps one batch more in its rings";
+    const fs::path out = dir_ / "killed.h5";
+    const pid_t pid = spawn_edsim({"run", config, "-o", out.string(), "--threads", "2"}, dir_ / "killed.err");
+    ASSERT_TRUE(wait_for_checkpoints(dir_ / "killed.h5.checkpoint", 2, pid)) << "the run ended before two checkpoints";
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    const Outcome refused = run("run " + config + " -o " + out.string() + " --resume");
+    EXPECT_EQ(refused.status, 2);
+    EXPECT_NE(refused.stderr_text.find("--threads"), std::string::npos) << refused.stderr_text;
+    ASSERT_EQ(run("run " + config + " -o " + out.string() + " --resume --threads 2").status, 0);
+    expect_same_run_file(dir_ / "two.h5", out);
+    const Outcome bad = run("run " + config + " -o " + (dir_ / "three.h5").string() + " --threads 3");
+    EXPECT_EQ(bad.status, 2);
+    EXPECT_NE(bad.stderr_text.find("--threads"), std::string::npos) << bad.stderr_text;
+    EXPECT_FALSE(fs::exists(dir_ / "three.h5"));
 }
 
 TEST_F(Cli, TerminatedRunSavesItsStateAndResumesToTheSameFile) {

@@ -4,7 +4,8 @@
 //   samples for ψ), for several batch sizes, averagings and block changes;
 // - an unbiased MSD at every lag: a walk whose every MSD estimate is exactly 2Dt gives a local
 //   slope of 1 at every lag, in both modes (the old multiple-tau of averaged positions does not);
-// - the lag grid, the memory, and a checkpoint mid-batch giving the uninterrupted bits.
+// - the lag grid, the memory, and a checkpoint mid-batch giving the uninterrupted bits;
+// - summing in the background (or deferred, its worst case) giving the bits of summing at once.
 #include <gtest/gtest.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -117,28 +118,61 @@ void expect_same_sums(const edmd::CorrelationSums& fast, const edmd::Correlation
     }
 }
 
+// Shapes for the comparisons below: both modes, batches of 1 to 40, averagings 2 to 4, block changes.
+struct Case {
+    const char* name;
+    int particles, samples, levels, points, averaging, batch, blocks;
+};
+const Case cases[] = {{"exact", 7, 300, 1, 40, 2, 16, 3},           {"exact, batch 1", 19, 200, 1, 25, 2, 1, 2},
+                      {"multitau m=2", 21, 1500, 6, 16, 2, 16, 3},  {"multitau m=2, batch 5", 5, 1100, 7, 8, 2, 5, 4},
+                      {"multitau m=4", 9, 1400, 4, 16, 4, 16, 2},   {"multitau m=3, batch 40", 3, 900, 5, 6, 3, 40, 3},
+                      {"multitau, 300 spheres", 300, 700, 5, 16, 2, 16, 2}};
+
 }  // namespace
 
-TEST(Correlator, BothModesEqualTheBruteForcePairsOfTheSameSamples) {
-    struct Case {
-        const char* name;
-        int particles, samples, levels, points, averaging, batch, blocks;
-    };
-    const Case cases[] = {{"exact", 7, 300, 1, 40, 2, 16, 3},           {"exact, batch 1", 19, 200, 1, 25, 2, 1, 2},
-                          {"multitau m=2", 21, 1500, 6, 16, 2, 16, 3},  {"multitau m=2, batch 5", 5, 1100, 7, 8, 2, 5, 4},
-                          {"multitau m=4", 9, 1400, 4, 16, 4, 16, 2},   {"multitau m=3, batch 40", 3, 900, 5, 6, 3, 40, 3},
-                          {"multitau, 300 spheres", 300, 700, 5, 16, 2, 16, 2}};
+// Both modes against the oracle. Summed in the background (a helper thread) or deferred (each batch
+// summed only once the next has been written, the latest a helper could finish it), the sums are
+// those summed at once, bit for bit: the rings' extra batch keeps what the caller writes meanwhile
+// off the slots being summed. With too little room the deferred sums read the next batch's samples.
+TEST(Correlator, BothModesEqualTheBruteForcePairsAndSummingInTheBackgroundChangesNoBit) {
     for (const Case& c : cases) {
         const double interval = 0.01;
         const Series s = make_series(c.particles, c.samples, 5 + c.particles, interval);
         edmd::CorrelatorShape shape{c.levels, c.points, c.averaging, c.batch, interval};
-        edmd::Correlator correlator(c.particles, shape, c.blocks);
+        edmd::Correlator now(c.particles, shape, c.blocks);
+        shape.summing = edmd::Summing::background;
+        edmd::Correlator background(c.particles, shape, c.blocks);
+        shape.summing = edmd::Summing::deferred;
+        edmd::Correlator deferred(c.particles, shape, c.blocks);
         std::vector<int> block_of(c.samples);
         for (int t = 0; t < c.samples; ++t) {
             block_of[t] = t * c.blocks / c.samples;
-            correlator.add(s.velocity[t], s.displacement[t], block_of[t]);
+            for (edmd::Correlator* correlator : {&now, &background, &deferred})
+                correlator->add(s.velocity[t], s.displacement[t], block_of[t]);
         }
-        expect_same_sums(correlator.finish(), brute_force(s, shape, c.blocks, block_of), c.name);
+        const edmd::CorrelationSums& expected = now.finish();
+        expect_same_sums(expected, brute_force(s, shape, c.blocks, block_of), c.name);
+        for (edmd::Correlator* other : {&background, &deferred}) {
+            const edmd::CorrelationSums& got = other->finish();
+            const char* mode = other == &background ? "background" : "deferred";
+            EXPECT_EQ(got.origins, expected.origins) << c.name << ", " << mode;
+            EXPECT_EQ(got.vacf, expected.vacf) << c.name << ", " << mode;
+            EXPECT_EQ(got.msd, expected.msd) << c.name << ", " << mode;
+        }
+    }
+}
+
+// A job's exception reaches the caller at the next wait, and the task takes the next job.
+TEST(BackgroundTask, RethrowsWhatAJobThrewAndGoesOn) {
+    for (bool deferred : {false, true}) {
+        edmd::BackgroundTask task(deferred);
+        int done = 0;
+        task.start([&] { ++done; });
+        task.start([] { throw std::runtime_error("job failed"); });
+        EXPECT_THROW(task.wait(), std::runtime_error);
+        task.start([&] { done += 10; });
+        task.wait();
+        EXPECT_EQ(done, 11);
     }
 }
 
@@ -245,33 +279,48 @@ TEST(Correlator, LagGridIsLogSpacedAndMemoryStopsGrowingOnceTheLevelsAreReached)
     EXPECT_EQ(sums.origins[0] + sums.origins[sums.lags()], 20000);
 }
 
-// A checkpoint taken mid-batch restores the batch: the sums come out bit for bit as without it.
+// A checkpoint taken mid-batch restores the batch: the sums come out bit for bit as without it. So
+// they do in the background and deferred (a batch in hand when the checkpoint is taken must be in
+// it). A checkpoint of another shape is refused, and so is one of the other summing (its rings have
+// another size): a run resumes with the --threads it started with.
 TEST(Correlator, SaveAndRestoreMidBatchGiveTheUninterruptedBits) {
-    const int particles = 33, samples = 3000;
+    const int particles = 33, samples = 3000, stop = 1237;
     const Series s = make_series(particles, samples, 21, 0.005);
-    edmd::CorrelatorShape shape{9, 16, 2, 16, 0.005};
+    const edmd::CorrelatorShape shape{9, 16, 2, 16, 0.005};
+    auto feed = [&](edmd::Correlator& correlator, int from, int to) {
+        for (int t = from; t < to; ++t) correlator.add(s.velocity[t], s.displacement[t], t * 2 / samples);
+    };
     edmd::Correlator whole(particles, shape, 2);
-    for (int t = 0; t < samples; ++t) whole.add(s.velocity[t], s.displacement[t], t * 2 / samples);
-    edmd::Correlator first(particles, shape, 2);
-    for (int t = 0; t < 1237; ++t) first.add(s.velocity[t], s.displacement[t], t * 2 / samples);
-    edmd::StateWriter out;
-    first.save(out);
-    edmd::Correlator resumed(particles, shape, 2);
-    edmd::StateReader in(out.bytes());
-    resumed.restore(in);
-    EXPECT_TRUE(in.done());
-    for (int t = 1237; t < samples; ++t) resumed.add(s.velocity[t], s.displacement[t], t * 2 / samples);
-    const auto& a = whole.finish();
-    const auto& b = resumed.finish();
-    EXPECT_EQ(a.vacf, b.vacf);
-    EXPECT_EQ(a.msd, b.msd);
-    EXPECT_EQ(a.origins, b.origins);
-    // A checkpoint of another shape is refused.
-    edmd::CorrelatorShape other = shape;
-    other.levels = 8;
-    edmd::Correlator wrong(particles, other, 2);
-    edmd::StateReader again(out.bytes());
-    EXPECT_THROW(wrong.restore(again), edmd::CheckpointError);
+    feed(whole, 0, samples);
+    const auto& expected = whole.finish();
+    for (edmd::Summing summing : {edmd::Summing::now, edmd::Summing::background, edmd::Summing::deferred}) {
+        SCOPED_TRACE(static_cast<int>(summing));
+        edmd::CorrelatorShape this_shape = shape;
+        this_shape.summing = summing;
+        edmd::Correlator first(particles, this_shape, 2);
+        feed(first, 0, stop);
+        edmd::StateWriter out;
+        first.save(out);
+        edmd::Correlator resumed(particles, this_shape, 2);
+        edmd::StateReader in(out.bytes());
+        resumed.restore(in);
+        EXPECT_TRUE(in.done());
+        feed(resumed, stop, samples);
+        const auto& got = resumed.finish();
+        EXPECT_EQ(expected.vacf, got.vacf);
+        EXPECT_EQ(expected.msd, got.msd);
+        EXPECT_EQ(expected.origins, got.origins);
+        edmd::CorrelatorShape other = this_shape;
+        other.levels = 8;
+        edmd::Correlator wrong(particles, other, 2);
+        edmd::StateReader again(out.bytes());
+        EXPECT_THROW(wrong.restore(again), edmd::CheckpointError);
+        other = this_shape;
+        other.summing = summing == edmd::Summing::now ? edmd::Summing::background : edmd::Summing::now;
+        edmd::Correlator other_summing(particles, other, 2);
+        edmd::StateReader once_more(out.bytes());
+        EXPECT_THROW(other_summing.restore(once_more), edmd::CheckpointError);
+    }
 }
 
 // The kernels compiled for each instruction set (AVX-512, AVX2 with FMA, portable) do the same
