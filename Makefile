@@ -6,6 +6,7 @@
 #   make verify PRESET=paper compare the preset's tables with figures/data-paper.sha256
 #   make rehash PRESET=…     rewrite that manifest after a deliberate change of results
 #   make all LAUNCH='srun -n1'   prefix every simulation (results do not depend on it)
+#   make all EDSIM_THREADS=2     each run sums its correlator on a second thread (the same results)
 #   make bench               engine throughput (not part of `make check`)
 #   make bench-reference EDMD=/path/to/EDMD   edsim beside Smallenburg's EDMD, paired runs
 #   make mutants             mutation testing: does the suite catch each planted bug?
@@ -22,6 +23,9 @@ PRESET_FILE ?= study/presets/$(PRESET).toml
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 LAUNCH ?=
+# edsim run --threads: 2 gives each run's correlator sums a thread (and a core) of their own. A run
+# resumes only with the threads it started with, so keep it between a stop and the resubmission.
+EDSIM_THREADS ?= 1
 PYTHON ?= /usr/bin/python3
 # SKIP_BUILD=1 uses the binaries as they are (for tests that run make inside a build).
 SKIP_BUILD ?=
@@ -174,7 +178,7 @@ $(P)/runs/%.h5: $(P)/configs/%.toml $(EDSIM)
 	  echo "$@.checkpoint: older than $(EDSIM), which cannot resume it; starting the run over"; rm -f $@.checkpoint; fi
 	@if [ -e $@.checkpoint ] && ! [ $@.checkpoint -nt $< ]; then \
 	  echo "$@.checkpoint: older than $<, so made from an earlier config, which edsim cannot resume; starting the run over"; rm -f $@.checkpoint; fi
-	$(LAUNCH) $(EDSIM) run $< -o $@ $$([ -e $@.checkpoint ] && echo --resume)
+	$(LAUNCH) $(EDSIM) run $< -o $@ --threads $(EDSIM_THREADS) $$([ -e $@.checkpoint ] && echo --resume)
 
 # A run whose failure is a result: its outcome file holds the exit status and edsim's error
 # message (deterministic; the log with the wall clock is beside it), and the run file exists only
@@ -182,7 +186,7 @@ $(P)/runs/%.h5: $(P)/configs/%.toml $(EDSIM)
 $(OUTCOMES): $(P)/outcomes/%.txt: $(P)/configs/%.toml $(EDSIM)
 	@mkdir -p $(@D) $(P)/runs
 	@rm -f $(P)/runs/$*.h5.checkpoint
-	status=0; $(LAUNCH) $(EDSIM) run $< -o $(P)/runs/$*.h5 2> $(P)/outcomes/$*.log || status=$$?; \
+	status=0; $(LAUNCH) $(EDSIM) run $< -o $(P)/runs/$*.h5 --threads $(EDSIM_THREADS) 2> $(P)/outcomes/$*.log || status=$$?; \
 	  { echo "status $$status"; grep '^edsim: ' $(P)/outcomes/$*.log | grep -v ' collisions in ' || true; } > $@.partial
 	@mv $@.partial $@
 
