@@ -44,7 +44,9 @@ do for [pass = 1:2] {
     plot select(p, '1.0', 'off') using 'N':'bytes_per_particle' with linespoints lc rgb '#1b63a5' pt 7 title 'elastic, engine alone', \
          select(p, '0.9', 'off') using 'N':'bytes_per_particle' with linespoints lc rgb '#c2410c' pt 5 title 'sheared, engine alone', \
          select(p, '1.0', 'on') using 'N':'bytes_per_particle' with linespoints lc rgb '#1b63a5' pt 6 dt 2 title 'elastic, observers on', \
-         select(p, '0.9', 'on') using 'N':'bytes_per_particle' with linespoints lc rgb '#c2410c' pt 4 dt 2 title 'sheared, observers on'
+         select(p, '0.9', 'on') using 'N':'bytes_per_particle' with linespoints lc rgb '#c2410c' pt 4 dt 2 title 'sheared, observers on', \
+         select(p, '1.0', 'on2') using 'N':'bytes_per_particle' with linespoints lc rgb '#1b63a5' pt 8 dt 3 title 'elastic, observers on, 2 threads', \
+         select(p, '0.9', 'on2') using 'N':'bytes_per_particle' with linespoints lc rgb '#c2410c' pt 10 dt 3 title 'sheared, observers on, 2 threads'
   }
   unset multiplot
   unset output

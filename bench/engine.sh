@@ -122,16 +122,16 @@ for phi in $phis; do
       fi
       per_particle=$(awk -v c="$collisions" -v n="$n" 'BEGIN { printf "%.6g", c / n }')
       declare -A rates=() whole=() start=() peak=()
-      for observers in $observer_modes; do
-        [ "$observers" = on2 ] && continue  # on2 runs on's config
+      # The configs: off's, and on's, which on2 runs too (with --threads 2).
+      for observers in $(printf '%s\n' $observer_modes | sed 's/^on2$/on/' | sort -u); do
         config="$out/configs/N${n}_phi${phi}_${case}_observers-${observers}.toml"
         if [ "$observers" = off ]; then sample=$sample_off; else sample=$sample_on; fi
         printf "[system]\nstart = \"file\"\nstart_file = \"%s\"\n[dynamics]\nrestitution = %s\nshear_rate = %s\n[run]\nequilibration = %s\nproduction = %s\nblocks = 1\ncheckpoint_interval = 0\n$sample" \
           "$starts/N${n}_phi${phi}.h5" "$e" "$rate" "$settle" "$per_particle" > "$config"
       done
       for observers in $observer_modes; do peak[$observers]=0; done
-      # The modes run in turn (off, on, off, on, ...), so that both see the machine as it is: the
-      # ratio on/off is taken run pair by run pair and its median reported.
+      # The modes run in turn (off, on, on2, off, on, on2, ...), so that all see the machine as it
+      # is: each ratio to off is taken within a round and its median reported.
       declare -A ratios=() cpu_ratios=()
       for _ in $(seq "$repeats"); do
         for observers in $observer_modes; do
@@ -143,14 +143,14 @@ for phi in $phis; do
           whole[$observers]+=" $(pick "$line" '.* collisions in [0-9.e+-]+ s \(([0-9.e+-]+) \/s;.*')"
           this=$(pick "$line" '.*; production ([0-9.e+-]+) \/s[;)].*')
           per_cpu=$(awk -v c="$(pick "$line" '.*: ([0-9]+) collisions in .*')" -v s="$(pick "$line" '.*, cpu ([0-9.e+-]+) s on .*')" \
-            'BEGIN { printf "%.6g", c / s }')
+            'BEGIN { if (s > 0) printf "%.6g", c / s; else print "nan" }')
           rates[$observers]+=" $this"
           start[$observers]+=" $(pick "$line" '.*; start ([0-9.e+-]+) s\).*')"
           kib=$(pick "$line" '.*peak memory ([0-9]+) KiB.*')
           [ "$kib" -gt "${peak[$observers]}" ] && peak[$observers]=$kib
           if [ "$observers" = off ]; then off_rate=$this off_per_cpu=$per_cpu; elif [ -n "${off_rate:-}" ]; then
             ratios[$observers]+=" $(awk -v a="$this" -v b="$off_rate" 'BEGIN { printf "%.4f", a / b }')"
-            cpu_ratios[$observers]+=" $(awk -v a="$per_cpu" -v b="$off_per_cpu" 'BEGIN { printf "%.4f", a / b }')"
+            cpu_ratios[$observers]+=" $(awk -v a="$per_cpu" -v b="$off_per_cpu" 'BEGIN { if (a == "nan" || b == "nan") print "nan"; else printf "%.4f", a / b }')"
           fi
         done
         off_rate=

@@ -9,7 +9,10 @@
 // made deterministic.
 #pragma once
 
+#include <pthread.h>
+
 #include <condition_variable>
+#include <csignal>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -21,7 +24,16 @@ namespace edmd {
 class BackgroundTask {
 public:
     explicit BackgroundTask(bool deferred = false) : deferred_(deferred) {
-        if (!deferred_) thread_ = std::thread([this] { serve(); });
+        if (deferred_) return;
+        // The thread starts with the signals that ask a run to save and stop blocked (it inherits the
+        // mask it is made under), so that their handler always runs on the caller's thread, the one
+        // that reads the flag it sets.
+        sigset_t stop_signals, before;
+        sigemptyset(&stop_signals);
+        for (int signal : {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1, SIGUSR2}) sigaddset(&stop_signals, signal);
+        pthread_sigmask(SIG_BLOCK, &stop_signals, &before);
+        thread_ = std::thread([this] { serve(); });
+        pthread_sigmask(SIG_SETMASK, &before, nullptr);
     }
     BackgroundTask(const BackgroundTask&) = delete;
     BackgroundTask& operator=(const BackgroundTask&) = delete;
@@ -88,7 +100,7 @@ private:
     bool busy_ = false, stopping_ = false;
     std::exception_ptr error_;
     bool deferred_;
-    std::thread thread_;  // last: it starts serving once everything above is built
+    std::thread thread_;  // started in the constructor's body, once every member above is built
 };
 
 }  // namespace edmd

@@ -70,13 +70,17 @@ Correlator::Correlator(int particles, const CorrelatorShape& shape, int blocks)
     if (shape.summing != Summing::now) helper_ = std::make_unique<BackgroundTask>(shape.summing == Summing::deferred);
 }
 
-Correlator Correlator::exact(int particles, int lags, int blocks, double interval, Summing summing) {
+CorrelatorShape Correlator::exact_shape(int lags, double interval, Summing summing) {
     CorrelatorShape shape;
     shape.levels = 1;
     shape.points = lags;
     shape.interval = interval;
     shape.summing = summing;
-    return Correlator(particles, shape, blocks);
+    return shape;
+}
+
+Correlator Correlator::exact(int particles, int lags, int blocks, double interval, Summing summing) {
+    return Correlator(particles, exact_shape(lags, interval, summing), blocks);
 }
 
 int Correlator::level_of(std::int64_t sample) const {

@@ -23,7 +23,8 @@
 // Memory: a sample of D at time s δ belongs to the highest level whose grid holds it (s a
 // multiple of m^l and not of m^(l+1)), and each level keeps only the values its lags and those of
 // the levels below still need, so the levels share their values: about (points + 1)(1 − 1/m)
-// values of D per level, points − 1 + batch values of Δu at level 0, all in single precision.
+// values of D per level, points − 1 + batch values of Δu at level 0, all in single precision (in
+// the background one batch more of both, below).
 // At the paper's 16 points, m = 2 and batch 16: 372 B of Δu per sphere, 192, 144, 120 B for
 // levels 0-2, then 108 B per level (2.05 kB at 14 levels; see stored_bytes()). A level's ring is
 // made when its first value arrives.
@@ -96,8 +97,12 @@ struct CorrelatorShape {
 class Correlator {
 public:
     Correlator(int particles, const CorrelatorShape& shape, int blocks);
+    // Neither copied nor moved: a batch being summed in the background holds `this`.
+    Correlator(const Correlator&) = delete;
+    Correlator& operator=(const Correlator&) = delete;
     // Every lag 0 .. lags − 1 at every origin: one level of `lags` points.
     static Correlator exact(int particles, int lags, int blocks, double interval, Summing summing = Summing::now);
+    static CorrelatorShape exact_shape(int lags, double interval, Summing summing = Summing::now);
 
     // The next sample, written in two steps so that the sampler writes straight into the rings:
     // the first sample's D is the reference (set_reference, once, before its slot is asked for);
@@ -154,7 +159,7 @@ private:
     std::int64_t summed_ = 0;     // samples whose pairs are in the sums (the rest wait in the batch)
     int batch_block_ = 0;
     CorrelationSums sums_;
-    // Scratch of sum_batch: the terms of every lag the batch adds to, in one list.
+    // Scratch of sum_range: the terms of every lag the batch adds to, in one list.
     struct LagTerms {
         int index;          // into lag_steps
         bool windowed;      // level > 0

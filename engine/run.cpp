@@ -84,8 +84,8 @@ RunResult execute_run(const RunConfig& config, const ProgressFn& progress, const
     std::optional<Correlator> correlator;
     const Summing summing = resources.threads > 1 ? Summing::background : Summing::now;
     if (config.correlator == "exact")
-        correlator.emplace(Correlator::exact(n, static_cast<int>(config.exact_lags), static_cast<int>(config.blocks),
-                                             config.interval, summing));
+        correlator.emplace(n, Correlator::exact_shape(static_cast<int>(config.exact_lags), config.interval, summing),
+                           static_cast<int>(config.blocks));
     if (config.correlator == "multitau") {
         CorrelatorShape shape;
         shape.levels = static_cast<int>(config.multitau_levels);

@@ -168,7 +168,8 @@ TEST_F(Cli, KilledAndResumedRunWritesTheSameFileAsAnUninterruptedOne) {
 }
 
 // --threads 2 sums the correlator on a second thread: the same run file but for the threads and the
-// rings' bytes; a run killed on two threads resumes on two, and is refused on one.
+// rings' bytes; a run killed on two threads resumes on two, and is refused on one; SIGTERM saves
+// and stops it as on one thread.
 TEST_F(Cli, TwoThreadsWriteTheSameResultsAndResumeOnlyOnTwo) {
     const std::string config = write_config("long.toml", checkpointed_run);
     ASSERT_EQ(run("run " + config + " -o " + (dir_ / "one.h5").string()).status, 0);
@@ -192,6 +193,16 @@ TEST_F(Cli, TwoThreadsWriteTheSameResultsAndResumeOnlyOnTwo) {
     EXPECT_NE(refused.stderr_text.find("--threads"), std::string::npos) << refused.stderr_text;
     ASSERT_EQ(run("run " + config + " -o " + out.string() + " --resume --threads 2").status, 0);
     expect_same_run_file(dir_ / "two.h5", out);
+    // SIGTERM reaches the thread that saves (the helper blocks it): a checkpoint, exit 130, resumed.
+    const fs::path stopped = dir_ / "stopped.h5";
+    const pid_t term = spawn_edsim({"run", config, "-o", stopped.string(), "--threads", "2"}, dir_ / "stopped.err");
+    ASSERT_TRUE(wait_for_checkpoints(dir_ / "stopped.h5.checkpoint", 1, term));
+    kill(term, SIGTERM);
+    int status = 0;
+    waitpid(term, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 130) << read_bytes(dir_ / "stopped.err");
+    ASSERT_EQ(run("run " + config + " -o " + stopped.string() + " --resume --threads 2").status, 0);
+    expect_same_run_file(dir_ / "two.h5", stopped);
     const Outcome bad = run("run " + config + " -o " + (dir_ / "three.h5").string() + " --threads 3");
     EXPECT_EQ(bad.status, 2);
     EXPECT_NE(bad.stderr_text.find("--threads"), std::string::npos) << bad.stderr_text;
