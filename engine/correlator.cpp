@@ -79,10 +79,6 @@ CorrelatorShape Correlator::exact_shape(int lags, double interval, Summing summi
     return shape;
 }
 
-Correlator Correlator::exact(int particles, int lags, int blocks, double interval, Summing summing) {
-    return Correlator(particles, exact_shape(lags, interval, summing), blocks);
-}
-
 int Correlator::level_of(std::int64_t sample) const {
     const int top = shape_.levels - 1;
     int level = 0;

@@ -100,8 +100,7 @@ public:
     // Neither copied nor moved: a batch being summed in the background holds `this`.
     Correlator(const Correlator&) = delete;
     Correlator& operator=(const Correlator&) = delete;
-    // Every lag 0 .. lags − 1 at every origin: one level of `lags` points.
-    static Correlator exact(int particles, int lags, int blocks, double interval, Summing summing = Summing::now);
+    // The exact mode's shape: every lag 0 .. lags − 1 at every origin, one level of `lags` points.
     static CorrelatorShape exact_shape(int lags, double interval, Summing summing = Summing::now);
 
     // The next sample, written in two steps so that the sampler writes straight into the rings:

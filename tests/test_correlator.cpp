@@ -189,7 +189,7 @@ TEST(Correlator, MsdOfAnExactlyDiffusiveWalkHasSlopeOneAtEveryLagInBothModes) {
     std::vector<std::vector<double>> prefix(spheres, std::vector<double>(samples + 1, 0.0));  // Σ_{r<t} D_x(r)
     edmd::CorrelatorShape shape{8, 16, 2, 16, 1.0};
     edmd::Correlator multitau(spheres, shape, 1);
-    edmd::Correlator exact = edmd::Correlator::exact(spheres, 300, 1, 1.0);
+    edmd::Correlator exact(spheres, edmd::Correlator::exact_shape(300, 1.0), 1);
     for (int s = 0; s < samples; ++s) {
         for (int i = 0; i < spheres; ++i)
             for (int a = 0; a < 3; ++a)  // each component its own orthogonal design (rows i, samples s ^ a)

@@ -43,7 +43,7 @@ TEST(Observers, MultipleTauAgreesWithExactWithinOnePercentOfPsiZero) {
     sim.run_collisions(108 * 200);
     // Mean free time at φ = 0.4 is ~0.05: sample at a quarter of it.
     const double interval = 0.0125;
-    edmd::Correlator exact = edmd::Correlator::exact(108, 600, 1, interval);
+    edmd::Correlator exact(108, edmd::Correlator::exact_shape(600, interval), 1);
     edmd::Correlator multitau(108, {8, 16, 2, 16, interval}, 1);
     sample_run(sim, interval, 20000, exact, multitau);
     const auto& e = exact.finish();
@@ -68,7 +68,7 @@ TEST(Observers, MultipleTauMsdHasTheExactCorrelatorsLocalSlopeAtEveryLag) {
     auto sim = test::make_simulation(test::make_config(500, 0.45, 0.9, 1.0, 65));
     sim.run_collisions(500 * 100);
     const double interval = 0.01;
-    edmd::Correlator exact = edmd::Correlator::exact(500, 500, 1, interval);
+    edmd::Correlator exact(500, edmd::Correlator::exact_shape(500, interval), 1);
     edmd::Correlator multitau(500, {6, 16, 2, 16, interval}, 1);
     sample_run(sim, interval, 12000, exact, multitau);
     const auto& e = exact.finish();
